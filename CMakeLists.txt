@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(cfw VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CFW_BUILD_TESTS "Build the doctest suite" ON)
+option(CFW_BUILD_BENCH "Build the benchmark program" ON)
+
+include(GNUInstallDirs)
+# Build tree mirrors the install tree: bin/cfw, lib/libcfw.so, lib/cfw/plugins/*.so
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CFW_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cfw/plugins)
+set(CFW_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cfw/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+find_package(CLI11 REQUIRED)
+
+include(cmake/CfwPlugin.cmake)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+add_subdirectory(apps/cfw)
+if(CFW_BUILD_TESTS)
+  enable_testing()
+  find_package(doctest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CFW_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

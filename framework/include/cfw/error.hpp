@@ -1,0 +1,41 @@
+// Exceptions for set-up faults. Numerical outcomes never throw: they go into solver::Summary.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cfw {
+
+// Base of every cfw exception; lives in libcfw so that its type_info is unique across plugins.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message);
+  ~Error() override;
+};
+
+// A robot, trajectory or command-line input that cannot be used (file, line and field named).
+class InputError : public Error {
+ public:
+  explicit InputError(const std::string& message);
+  ~InputError() override;
+};
+
+// An option key or value that a plugin or the kernel does not accept.
+class OptionError : public InputError {
+ public:
+  explicit OptionError(const std::string& message);
+  ~OptionError() override;
+};
+
+// A plugin that cannot be found, loaded or trusted (file named).
+class PluginError : public Error {
+ public:
+  explicit PluginError(const std::string& message);
+  ~PluginError() override;
+};
+
+// Suggests the closest of `candidates` to `word` ("" when none is close), for "did you mean".
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace cfw

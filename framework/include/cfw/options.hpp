@@ -1,0 +1,55 @@
+// Declared plugin options: one table per plugin drives validation, help text and docs.
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cfw {
+
+enum class OptionType { boolean, integer, real, text, choice, real_list };
+
+struct OptionSpec {
+  std::string name;
+  OptionType type = OptionType::text;
+  std::string default_value;         // as the user would write it
+  std::string help;
+  std::vector<std::string> choices;  // for OptionType::choice
+};
+
+std::string to_string(OptionType type);
+
+using OptionAssignments = std::vector<std::pair<std::string, std::string>>;
+
+// Splits "key=value" (throws OptionError naming `what` when there is no '=').
+std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& what);
+
+// Option values checked against a spec table. Keys of the form "<prefix>.<name>" where prefix is
+// the plugin's native prefix (e.g. "ipopt") are kept aside for the plugin to check against its
+// back-end's own registry.
+class Options {
+ public:
+  Options() = default;
+  // Throws OptionError naming `owner`, the key and the valid keys (with a suggestion).
+  static Options parse(const std::string& owner, const std::vector<OptionSpec>& specs,
+                       const OptionAssignments& given, const std::string& native_prefix = "");
+
+  bool boolean(const std::string& name) const;
+  long integer(const std::string& name) const;
+  double real(const std::string& name) const;
+  const std::string& text(const std::string& name) const;
+  std::vector<double> real_list(const std::string& name) const;
+  bool is_given(const std::string& name) const;  // set by the user, not defaulted
+  const OptionAssignments& native() const { return native_; }  // keys without the prefix
+  const std::string& owner() const { return owner_; }
+
+ private:
+  const std::string& raw(const std::string& name) const;
+  std::string owner_;
+  std::map<std::string, std::string> values_;
+  std::map<std::string, bool> given_;
+  OptionAssignments native_;
+};
+
+}  // namespace cfw

@@ -1,0 +1,73 @@
+// The plugin ABI: every plugin .so exports one C function, cfw_plugin_descriptor, returning a
+// descriptor whose leading fields (API version, sizeof, alignof) the loader checks before it
+// reads anything else. Host and plugins share one C++ runtime and libcfw.
+#pragma once
+
+#include <cfw/model.hpp>
+#include <cfw/objective.hpp>
+#include <cfw/options.hpp>
+#include <cfw/solver.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cfw {
+
+// Bump when any interface or the descriptor changes.
+inline constexpr std::uint32_t kPluginApiVersion = 1;
+
+enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };
+std::string to_string(PluginKind kind);
+
+struct PluginInfo {
+  PluginKind kind = PluginKind::model;
+  std::string name, version, summary;
+  std::vector<OptionSpec> options;
+  std::string native_option_prefix;  // e.g. "ipopt": keys "ipopt.*" pass to the back-end
+};
+
+struct PluginDescriptor {
+  std::uint32_t api_version;  // must stay the first three fields
+  std::uint32_t descriptor_size;
+  std::uint32_t descriptor_alignment;
+  PluginKind kind;
+  PluginInfo (*info)();
+  // Exactly one of these is set, matching kind. Each takes validated options.
+  Model* (*create_model)(const Options&);
+  Objective* (*create_objective)(const Options&);
+  Solver* (*create_solver)(const Options&);
+};
+
+inline constexpr const char* kDescriptorSymbol = "cfw_plugin_descriptor";
+
+namespace detail {
+template <class Interface, class Impl>
+Interface* create(const Options& options) {
+  return new Impl(options);
+}
+template <class Impl>
+constexpr PluginDescriptor make_descriptor(PluginKind kind) {
+  PluginDescriptor d{kPluginApiVersion, sizeof(PluginDescriptor), alignof(PluginDescriptor), kind,
+                     &Impl::info, nullptr, nullptr, nullptr};
+  if (kind == PluginKind::model) d.create_model = &create<Model, Impl>;
+  if (kind == PluginKind::objective) d.create_objective = &create<Objective, Impl>;
+  if (kind == PluginKind::solver) d.create_solver = &create<Solver, Impl>;
+  return d;
+}
+}  // namespace detail
+
+}  // namespace cfw
+
+// Exports a plugin class `Impl` with `static PluginInfo info()` and a constructor taking
+// `const cfw::Options&`. Use once per plugin .so.
+#define CFW_PLUGIN_EXPORT_AS(KIND, Impl)                                                      \
+  extern "C" __attribute__((visibility("default"))) const ::cfw::PluginDescriptor*            \
+  cfw_plugin_descriptor() {                                                                    \
+    static const ::cfw::PluginDescriptor descriptor =                                          \
+        ::cfw::detail::make_descriptor<Impl>(::cfw::PluginKind::KIND);                         \
+    return &descriptor;                                                                        \
+  }
+#define CFW_EXPORT_MODEL(Impl) CFW_PLUGIN_EXPORT_AS(model, Impl)
+#define CFW_EXPORT_OBJECTIVE(Impl) CFW_PLUGIN_EXPORT_AS(objective, Impl)
+#define CFW_EXPORT_SOLVER(Impl) CFW_PLUGIN_EXPORT_AS(solver, Impl)

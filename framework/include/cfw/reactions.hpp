@@ -1,0 +1,34 @@
+// What objectives see: the joint reactions as affine functions of the model's design variables.
+#pragma once
+
+#include <cfw/dynamics.hpp>
+#include <cfw/model.hpp>
+#include <cfw/types.hpp>
+
+#include <vector>
+
+namespace cfw {
+
+class ReactionModel {
+ public:
+  ReactionModel(const Regressor& regressor, const Parametrisation& parametrisation);
+
+  Index joint_count() const { return regressor_.joint_count(); }
+  Index sample_count() const { return regressor_.sample_count(); }
+  Index variable_count() const { return map_.cols() - 1; }
+  JointType joint_type(Index joint) const { return regressor_.joint_type(joint); }
+
+  // Mean over samples of the squared selected rows, as a quadratic form in y = [x; 1]:
+  //   (1/N) sum_t sum_{r in rows} (w_r(t))^2 = y^T G y, G of size (variables+1)^2.
+  Matrix mean_square_gram(Index joint, const std::vector<Index>& rows) const;
+
+  // The selected rows at every sample as affine maps of x: result is (rows*N) x (variables+1),
+  // row k*N + t is rows[k] at sample t; the last column is the constant part.
+  Matrix affine_rows(Index joint, const std::vector<Index>& rows) const;
+
+ private:
+  const Regressor& regressor_;
+  Matrix map_;  // [map | offset]: 10n x (variables+1)
+};
+
+}  // namespace cfw

@@ -1,0 +1,57 @@
+// Solver: minimises an assembled Problem and reports what happened in a Summary.
+#pragma once
+
+#include <cfw/problem.hpp>
+#include <cfw/types.hpp>
+
+#include <string>
+#include <vector>
+
+namespace cfw {
+
+// Unified termination status; the back-end's own status is kept beside it.
+enum class SolverStatus {
+  converged,             // the back-end's convergence test passed
+  acceptable,            // converged to a looser, back-end-defined "acceptable" level
+  iteration_limit,       // iteration or evaluation budget exhausted
+  time_limit,
+  infeasible,
+  numerical_failure,     // round-off, NaN, restoration failure ...
+  failed                 // any other back-end failure
+};
+std::string to_string(SolverStatus status);
+bool is_success(SolverStatus status);  // converged or acceptable
+
+struct IterationRecord {
+  long iteration = 0;
+  double objective = 0;
+  double constraint_violation = 0;
+};
+
+struct SolverSummary {
+  std::string solver;             // plugin name (and algorithm)
+  SolverStatus status = SolverStatus::failed;
+  std::string backend_status;     // e.g. "Solve_Succeeded", "NLOPT_FTOL_REACHED"
+  std::string message;
+  double initial_objective = 0;
+  double objective = 0;
+  Vector x;                       // best point found (model variables then auxiliary ones)
+  long iterations = 0;
+  EvaluationCounts evaluations;
+  double seconds = 0;             // wall time of the solve
+  double constraint_violation = 0;
+  std::vector<IterationRecord> history;
+
+  std::string brief() const;  // one line
+  std::string full() const;   // a small table
+};
+
+class Solver {
+ public:
+  virtual ~Solver();
+  // Never throws for numerical trouble: the outcome goes in the summary. The kernel fills
+  // solver, evaluations, seconds and constraint_violation afterwards.
+  virtual SolverSummary solve(const Problem& problem) = 0;
+};
+
+}  // namespace cfw

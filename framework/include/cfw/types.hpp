@@ -1,0 +1,25 @@
+// Numeric types shared by the kernel and every plugin.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace cfw {
+
+using Index = Eigen::Index;
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using Vector3 = Eigen::Vector3d;
+using Matrix3 = Eigen::Matrix3d;
+using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
+
+// Each link's ten inertial parameters, in this order, about the link frame origin O_{i+1} and
+// in that frame's axes: mass, first moment m*c (3), inertia tensor entries
+// Ixx Iyy Izz Ixy Iyz Ixz (off-diagonals are tensor entries, i.e. -sum m*x*y).
+inline constexpr Index kLinkParameters = 10;
+
+// Rows of a reaction wrench, in the joint's own frame F_i (so row 2 / row 5 lie on the joint axis).
+enum WrenchRow : Index { force_x = 0, force_y, force_z, moment_x, moment_y, moment_z };
+inline constexpr Index kWrenchRows = 6;
+
+}  // namespace cfw
