@@ -6,9 +6,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CFW_DEFAULT_ROB
 
 add_library(cfw SHARED
   src/error.cpp
+  src/io.cpp
   src/options.cpp
   src/robot.cpp
   src/robot_file.cpp
+  src/yaml_fields.cpp
   src/trajectory.cpp
   src/dynamics.cpp
   src/regressor.cpp

@@ -1,0 +1,130 @@
+// The direct recursive Newton-Euler path, in the base frame: the reference the regressor is
+// tested against, and what analysis reports use.
+#include "kinematics.hpp"
+
+#include <cfw/dynamics.hpp>
+#include <cfw/error.hpp>
+
+#include <fmt/format.h>
+
+namespace cfw {
+
+namespace detail {
+void check_state_sizes(const Robot& robot, Index q, Index qd, Index qdd) {
+  const Index n = robot.joint_count();
+  if (q != n || qd != n || qdd != n)
+    throw Error(fmt::format("joint state sizes {}, {}, {} do not match the robot's {} joints", q, qd, qdd, n));
+}
+}  // namespace detail
+
+std::vector<Wrench> reaction_wrenches(const Robot& robot, const VectorRef& q, const VectorRef& qd,
+                                      const VectorRef& qdd) {
+  detail::check_state_sizes(robot, q.size(), qd.size(), qdd.size());
+  const Index n = robot.joint_count();
+  struct LinkState {
+    Matrix3 joint_frame;          // orientation of F_i
+    Vector3 joint_origin;         // O_i
+    Vector3 next_origin;          // O_{i+1}
+    Vector3 com;                  // mass centre, base frame
+    Vector3 force, moment_com;    // m (a_c - g) and the Euler moment about the COM
+  };
+  std::vector<LinkState> links(n);
+
+  Matrix3 rotation = Matrix3::Identity();
+  Vector3 origin = Vector3::Zero(), omega = Vector3::Zero(), omega_dot = Vector3::Zero();
+  Vector3 origin_acceleration = Vector3::Zero();
+  for (Index i = 0; i < n; ++i) {
+    const Link& link = robot.links[i];
+    const detail::JointTransform t = detail::joint_transform(link, q[i]);
+    const Vector3 axis = rotation.col(2);
+    const Vector3 d = rotation * t.translation;
+    LinkState& s = links[i];
+    s.joint_frame = rotation;
+    s.joint_origin = origin;
+    if (link.joint == JointType::revolute) {
+      omega_dot += qdd[i] * axis + omega.cross(qd[i] * axis);
+      omega += qd[i] * axis;
+      origin_acceleration += omega_dot.cross(d) + omega.cross(omega.cross(d));
+    } else {
+      origin_acceleration += omega_dot.cross(d) + omega.cross(omega.cross(d)) +
+                             2 * omega.cross(qd[i] * axis) + qdd[i] * axis;
+    }
+    rotation = rotation * t.rotation;
+    origin += d;
+    s.next_origin = origin;
+    const Vector3 com_offset = rotation * link.com;
+    s.com = origin + com_offset;
+    const Vector3 com_acceleration =
+        origin_acceleration + omega_dot.cross(com_offset) + omega.cross(omega.cross(com_offset));
+    const Matrix3 inertia = rotation * link.inertia_com * rotation.transpose();
+    s.force = link.mass * (com_acceleration - robot.gravity);
+    s.moment_com = inertia * omega_dot + omega.cross(inertia * omega);
+  }
+
+  std::vector<Wrench> wrenches(n);
+  Vector3 force = Vector3::Zero(), moment = Vector3::Zero();  // on link i+1 at O_{i+1}
+  for (Index i = n - 1; i >= 0; --i) {
+    const LinkState& s = links[i];
+    moment = s.moment_com + (s.com - s.joint_origin).cross(s.force) + moment +
+             (s.next_origin - s.joint_origin).cross(force);
+    force = s.force + force;
+    wrenches[i] << s.joint_frame.transpose() * force, s.joint_frame.transpose() * moment;
+  }
+  return wrenches;
+}
+
+double drive_effort(JointType joint, const Wrench& wrench) {
+  return joint == JointType::revolute ? wrench[moment_z] : wrench[force_z];
+}
+
+std::vector<Index> wrench_rows(JointType joint, Quantity quantity, MomentMode mode) {
+  const bool drop_axis = mode == MomentMode::constraint;
+  if (quantity == Quantity::force) {
+    if (drop_axis && joint == JointType::prismatic) return {force_x, force_y};
+    return {force_x, force_y, force_z};
+  }
+  if (drop_axis && joint == JointType::revolute) return {moment_x, moment_y};
+  return {moment_x, moment_y, moment_z};
+}
+
+namespace {
+double rows_norm(const Wrench& w, const std::vector<Index>& rows) {
+  double sum = 0;
+  for (const Index r : rows) sum += w[r] * w[r];
+  return std::sqrt(sum);
+}
+}  // namespace
+
+ReactionHistory reaction_history(const Robot& robot, const Trajectory& trajectory) {
+  const Index N = trajectory.sample_count(), n = robot.joint_count();
+  if (trajectory.joint_count() != n)
+    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
+                                 trajectory.joint_count(), robot.source, n));
+  ReactionHistory h;
+  h.wrench.resize(N);
+  for (Matrix* m : {&h.force, &h.force_constraint, &h.moment, &h.moment_constraint, &h.effort}) m->resize(N, n);
+  for (Index s = 0; s < N; ++s) {
+    h.wrench[s] = reaction_wrenches(robot, trajectory.q.row(s).transpose(), trajectory.qd.row(s).transpose(),
+                                    trajectory.qdd.row(s).transpose());
+    for (Index j = 0; j < n; ++j) {
+      const JointType type = robot.links[j].joint;
+      const Wrench& w = h.wrench[s][j];
+      h.force(s, j) = rows_norm(w, wrench_rows(type, Quantity::force, MomentMode::full));
+      h.force_constraint(s, j) = rows_norm(w, wrench_rows(type, Quantity::force, MomentMode::constraint));
+      h.moment(s, j) = rows_norm(w, wrench_rows(type, Quantity::moment, MomentMode::full));
+      h.moment_constraint(s, j) = rows_norm(w, wrench_rows(type, Quantity::moment, MomentMode::constraint));
+      h.effort(s, j) = drive_effort(type, w);
+    }
+  }
+  return h;
+}
+
+RmsTable rms_table(const ReactionHistory& history) {
+  const auto rms = [](const Matrix& m) -> Vector {
+    return (m.array().square().colwise().mean()).sqrt().transpose();
+  };
+  return {rms(history.force), rms(history.force_constraint), rms(history.moment), rms(history.moment_constraint),
+          rms(history.effort)};
+}
+
+}  // namespace cfw

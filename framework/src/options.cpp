@@ -1,0 +1,162 @@
+#include <cfw/error.hpp>
+#include <cfw/options.hpp>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <charconv>
+#include <cmath>
+
+namespace cfw {
+
+std::string to_string(OptionType type) {
+  switch (type) {
+    case OptionType::boolean: return "bool";
+    case OptionType::integer: return "int";
+    case OptionType::real: return "real";
+    case OptionType::text: return "string";
+    case OptionType::choice: return "choice";
+    case OptionType::real_list: return "real list";
+  }
+  return "?";
+}
+
+std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& what) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw OptionError(fmt::format("{}: '{}' is not of the form key=value", what, text));
+  return {text.substr(0, equals), text.substr(equals + 1)};
+}
+
+namespace {
+
+bool parse_bool(const std::string& text, bool& value) {
+  if (text == "true" || text == "1" || text == "yes" || text == "on") return value = true, true;
+  if (text == "false" || text == "0" || text == "no" || text == "off") return value = false, true;
+  return false;
+}
+
+bool parse_real(const std::string& text, double& value) {
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end && std::isfinite(value);
+}
+
+bool parse_integer(const std::string& text, long& value) {
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+bool parse_real_list(const std::string& text, std::vector<double>& values) {
+  values.clear();
+  std::size_t begin = 0;
+  while (true) {
+    const auto comma = text.find(',', begin);
+    double value = 0;
+    if (!parse_real(text.substr(begin, comma - begin), value)) return false;
+    values.push_back(value);
+    if (comma == std::string::npos) return true;
+    begin = comma + 1;
+  }
+}
+
+// Checks one value against its spec; returns an empty string or the reason it is invalid.
+std::string invalid_reason(const OptionSpec& spec, const std::string& value) {
+  bool b;
+  long i;
+  double r;
+  std::vector<double> list;
+  switch (spec.type) {
+    case OptionType::boolean: return parse_bool(value, b) ? "" : "expected true or false";
+    case OptionType::integer: return parse_integer(value, i) ? "" : "expected an integer";
+    case OptionType::real: return parse_real(value, r) ? "" : "expected a finite number";
+    case OptionType::real_list:
+      return parse_real_list(value, list) ? "" : "expected finite numbers separated by commas";
+    case OptionType::choice:
+      for (const auto& choice : spec.choices)
+        if (choice == value) return "";
+      return fmt::format("expected one of {}", fmt::join(spec.choices, ", "));
+    case OptionType::text: return "";
+  }
+  return "unknown option type";
+}
+
+}  // namespace
+
+Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& specs,
+                       const OptionAssignments& given, const std::string& native_prefix) {
+  Options options;
+  options.owner_ = owner;
+  for (const auto& spec : specs) {
+    options.values_[spec.name] = spec.default_value;
+    options.given_[spec.name] = false;
+  }
+  std::vector<std::string> names;
+  for (const auto& spec : specs) names.push_back(spec.name);
+
+  for (const auto& [key, value] : given) {
+    if (!native_prefix.empty() && key.rfind(native_prefix + ".", 0) == 0) {
+      options.native_.emplace_back(key.substr(native_prefix.size() + 1), value);
+      continue;
+    }
+    const OptionSpec* spec = nullptr;
+    for (const auto& candidate : specs)
+      if (candidate.name == key) spec = &candidate;
+    if (spec == nullptr) {
+      const std::string suggestion = closest_match(key, names);
+      throw OptionError(fmt::format(
+          "{}: unknown option '{}'{}; valid options: {}{}", owner, key,
+          suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
+          names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
+          native_prefix.empty() ? "" : fmt::format(", and {}.<name> for the back-end's own", native_prefix)));
+    }
+    if (const std::string reason = invalid_reason(*spec, value); !reason.empty())
+      throw OptionError(fmt::format("{}: option {}={} is invalid: {}", owner, key, value, reason));
+    options.values_[key] = value;
+    options.given_[key] = true;
+  }
+  return options;
+}
+
+const std::string& Options::raw(const std::string& name) const {
+  const auto found = values_.find(name);
+  if (found == values_.end())
+    throw OptionError(fmt::format("{}: option '{}' is not declared", owner_, name));
+  return found->second;
+}
+
+bool Options::boolean(const std::string& name) const {
+  bool value = false;
+  if (!parse_bool(raw(name), value)) throw OptionError(fmt::format("{}: option {} is not a bool", owner_, name));
+  return value;
+}
+
+long Options::integer(const std::string& name) const {
+  long value = 0;
+  if (!parse_integer(raw(name), value))
+    throw OptionError(fmt::format("{}: option {} is not an integer", owner_, name));
+  return value;
+}
+
+double Options::real(const std::string& name) const {
+  double value = 0;
+  if (!parse_real(raw(name), value)) throw OptionError(fmt::format("{}: option {} is not a number", owner_, name));
+  return value;
+}
+
+const std::string& Options::text(const std::string& name) const { return raw(name); }
+
+std::vector<double> Options::real_list(const std::string& name) const {
+  std::vector<double> values;
+  if (!parse_real_list(raw(name), values))
+    throw OptionError(fmt::format("{}: option {} is not a list of numbers", owner_, name));
+  return values;
+}
+
+bool Options::is_given(const std::string& name) const {
+  raw(name);
+  return given_.at(name);
+}
+
+}  // namespace cfw

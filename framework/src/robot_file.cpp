@@ -1,0 +1,82 @@
+// The native robot file (YAML); the format is documented in README.md.
+#include "yaml_fields.hpp"
+
+#include <cfw/io.hpp>
+#include <cfw/robot.hpp>
+
+#include <numbers>
+
+namespace cfw {
+
+namespace {
+
+Matrix3 read_inertia(const yaml::Context& c, const YAML::Node& node, const std::string& field) {
+  yaml::check_keys(c, node, field, {"xx", "yy", "zz", "xy", "yz", "xz"});
+  const double xx = yaml::real(c, yaml::required(c, node, field, "xx"), field + ".xx");
+  const double yy = yaml::real(c, yaml::required(c, node, field, "yy"), field + ".yy");
+  const double zz = yaml::real(c, yaml::required(c, node, field, "zz"), field + ".zz");
+  const double xy = yaml::real_or(c, node, field, "xy", 0);
+  const double yz = yaml::real_or(c, node, field, "yz", 0);
+  const double xz = yaml::real_or(c, node, field, "xz", 0);
+  Matrix3 inertia;
+  inertia << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return inertia;
+}
+
+Link read_link(const yaml::Context& c, const YAML::Node& node, const std::string& field, double angle_scale) {
+  yaml::check_keys(c, node, field, {"name", "joint", "a", "b", "alpha", "theta", "mass", "com", "inertia"});
+  Link link;
+  link.name = node["name"] ? yaml::text(c, node["name"], field + ".name") : field;
+  if (const YAML::Node joint = node["joint"]) {
+    const std::string type = yaml::text(c, joint, field + ".joint");
+    if (type == "revolute") link.joint = JointType::revolute;
+    else if (type == "prismatic") link.joint = JointType::prismatic;
+    else c.fail(joint, field + ".joint", fmt::format("expected revolute or prismatic, got '{}'", type));
+  }
+  link.a = yaml::real(c, yaml::required(c, node, field, "a"), field + ".a");
+  link.b = yaml::real(c, yaml::required(c, node, field, "b"), field + ".b");
+  link.alpha = angle_scale * yaml::real(c, yaml::required(c, node, field, "alpha"), field + ".alpha");
+  link.theta = angle_scale * yaml::real_or(c, node, field, "theta", 0);
+
+  const YAML::Node mass = yaml::required(c, node, field, "mass");
+  link.mass = yaml::real(c, mass, field + ".mass");
+  if (link.mass <= 0) c.fail(mass, field + ".mass", fmt::format("must be positive, got {}", link.mass));
+  link.com = yaml::vector3(c, yaml::required(c, node, field, "com"), field + ".com");
+  const YAML::Node inertia = yaml::required(c, node, field, "inertia");
+  link.inertia_com = read_inertia(c, inertia, field + ".inertia");
+
+  const Realizability check = check_realizability(link_parameters(link.mass, link.com, link.inertia_com));
+  if (!check.inertia_positive_definite || !check.triangle_inequality)
+    c.fail(inertia, field + ".inertia", fmt::format("link '{}' is {}", link.name, check.describe()));
+  return link;
+}
+
+}  // namespace
+
+Robot parse_robot(const std::string& text, const std::string& source_name) {
+  const yaml::Context c{source_name};
+  const YAML::Node root = yaml::load(text, source_name);
+  if (!root.IsMap()) c.fail(root, "(top level)", "expected a mapping with name, gravity and links");
+  yaml::check_keys(c, root, "", {"name", "angle_unit", "gravity", "links"});
+
+  Robot robot;
+  robot.source = source_name;
+  robot.name = root["name"] ? yaml::text(c, root["name"], "name") : source_name;
+  double angle_scale = std::numbers::pi / 180;
+  if (const YAML::Node unit = root["angle_unit"]) {
+    const std::string name = yaml::text(c, unit, "angle_unit");
+    if (name == "rad") angle_scale = 1;
+    else if (name != "deg") c.fail(unit, "angle_unit", fmt::format("expected deg or rad, got '{}'", name));
+  }
+  if (const YAML::Node gravity = root["gravity"]) robot.gravity = yaml::vector3(c, gravity, "gravity");
+
+  const YAML::Node links = yaml::required(c, root, "", "links");
+  if (!links.IsSequence() || links.size() == 0) c.fail(links, "links", "expected a non-empty list of links");
+  for (std::size_t i = 0; i < links.size(); ++i)
+    robot.links.push_back(read_link(c, links[i], fmt::format("links[{}]", i), angle_scale));
+  return robot;
+}
+
+Robot load_robot(const std::string& path) { return parse_robot(read_text_file(path, "robot"), path); }
+
+}  // namespace cfw

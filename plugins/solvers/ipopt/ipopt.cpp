@@ -1,0 +1,405 @@
+// Ipopt (interior point, COIN-OR) as a cfw solver: a TNLP over cfw::Problem with dense Jacobian
+// and, when the objective provides one, the exact dense Hessian of the Lagrangian.
+#include <cfw/error.hpp>
+#include <cfw/plugin.hpp>
+
+// Ipopt 3.11's headers refuse to compile without it; pkg-config adds it, a bare compiler does not.
+#ifndef HAVE_CSTDDEF
+#define HAVE_CSTDDEF
+#endif
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using Ipopt::Number;
+using IpoptIndex = Ipopt::Index;  // int, unlike cfw::Index
+
+const std::string kOwner = "solver ipopt";
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// What Ipopt's own return status means for cfw, with Ipopt's EXIT wording.
+struct StatusMeaning {
+  cfw::SolverStatus status;
+  const char* name;
+  const char* message;
+};
+
+StatusMeaning meaning(Ipopt::ApplicationReturnStatus status) {
+  using S = cfw::SolverStatus;
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return {S::converged, "Solve_Succeeded", "Optimal solution found."};
+    case Ipopt::Solved_To_Acceptable_Level:
+      return {S::acceptable, "Solved_To_Acceptable_Level", "Solved to an acceptable level."};
+    case Ipopt::Infeasible_Problem_Detected:
+      return {S::infeasible, "Infeasible_Problem_Detected",
+              "Converged to a point of local infeasibility; the problem may be infeasible."};
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return {S::failed, "Search_Direction_Becomes_Too_Small", "Search direction became too small."};
+    case Ipopt::Diverging_Iterates:
+      return {S::failed, "Diverging_Iterates", "Iterates diverging; the problem may be unbounded."};
+    case Ipopt::User_Requested_Stop:
+      return {S::failed, "User_Requested_Stop", "Stopped at the current point as requested."};
+    case Ipopt::Feasible_Point_Found:
+      return {S::failed, "Feasible_Point_Found", "Feasible point found (square problem)."};
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return {S::iteration_limit, "Maximum_Iterations_Exceeded", "Maximum number of iterations exceeded."};
+    case Ipopt::Restoration_Failed:
+      return {S::numerical_failure, "Restoration_Failed", "Restoration phase failed."};
+    case Ipopt::Error_In_Step_Computation:
+      return {S::numerical_failure, "Error_In_Step_Computation",
+              "Error in step computation (regularisation became too large?)."};
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return {S::time_limit, "Maximum_CpuTime_Exceeded", "Maximum CPU time exceeded."};
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return {S::failed, "Not_Enough_Degrees_Of_Freedom", "The problem has too few degrees of freedom."};
+    case Ipopt::Invalid_Problem_Definition:
+      return {S::failed, "Invalid_Problem_Definition", "Ipopt rejected the problem definition."};
+    case Ipopt::Invalid_Option:
+      return {S::failed, "Invalid_Option", "Ipopt rejected an option combination."};
+    case Ipopt::Invalid_Number_Detected:
+      return {S::numerical_failure, "Invalid_Number_Detected",
+              "Invalid number in a function or derivative value."};
+    case Ipopt::Unrecoverable_Exception:
+      return {S::failed, "Unrecoverable_Exception", "Ipopt raised an unrecoverable exception."};
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return {S::failed, "NonIpopt_Exception_Thrown", "An exception was thrown inside Ipopt."};
+    case Ipopt::Insufficient_Memory: return {S::failed, "Insufficient_Memory", "Not enough memory."};
+    case Ipopt::Internal_Error: return {S::failed, "Internal_Error", "Ipopt internal error."};
+  }
+  return {S::failed, "Unknown", "Ipopt returned an unknown status."};
+}
+
+// The problem as Ipopt sees it: constraints are the linear rows followed by the nonlinear ones.
+class ProblemAdapter : public Ipopt::TNLP {
+ public:
+  ProblemAdapter(const cfw::Problem& problem, double lower_infinity, double upper_infinity)
+      : problem_(problem), lower_infinity_(lower_infinity), upper_infinity_(upper_infinity) {}
+
+  bool get_nlp_info(IpoptIndex& n, IpoptIndex& m, IpoptIndex& nnz_jac_g, IpoptIndex& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = variables();
+    m = constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = problem_.has_hessian() ? n * (n + 1) / 2 : 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(IpoptIndex n, Number* x_l, Number* x_u, IpoptIndex /*m*/, Number* g_l,
+                       Number* g_u) override {
+    for (IpoptIndex i = 0; i < n; ++i) {
+      x_l[i] = lower_side(problem_.lower()[i]);
+      x_u[i] = upper_side(problem_.upper()[i]);
+    }
+    const IpoptIndex linear = linear_rows();
+    for (IpoptIndex r = 0; r < linear; ++r) {
+      g_l[r] = lower_side(problem_.linear_lower()[r]);
+      g_u[r] = upper_side(problem_.linear_upper()[r]);
+    }
+    for (IpoptIndex r = 0; r < nonlinear_rows(); ++r) {
+      g_l[linear + r] = lower_side(problem_.nonlinear_lower()[r]);
+      g_u[linear + r] = upper_side(problem_.nonlinear_upper()[r]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(IpoptIndex n, bool init_x, Number* x, bool init_z, Number* /*z_L*/,
+                          Number* /*z_U*/, IpoptIndex /*m*/, bool init_lambda,
+                          Number* /*lambda*/) override {
+    // Only a primal start exists; a warm start of the multipliers cannot be honoured.
+    if (init_z || init_lambda) return remember("a warm start of the multipliers was requested, but cfw has none");
+    if (init_x) Eigen::Map<cfw::Vector>(x, n) = problem_.start();
+    return true;
+  }
+
+  bool eval_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    return guarded([&] { obj_value = problem_.objective(point(x, n)); });
+  }
+
+  bool eval_grad_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    return guarded([&] { Eigen::Map<cfw::Vector>(grad_f, n) = problem_.gradient(point(x, n)); });
+  }
+
+  bool eval_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, Number* g) override {
+    return guarded([&] {
+      Eigen::Map<cfw::Vector> values(g, m);
+      const auto at = point(x, n);
+      values.head(linear_rows()) = problem_.linear_matrix() * at;
+      if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.nonlinear(at);
+    });
+  }
+
+  bool eval_jac_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, IpoptIndex /*nele_jac*/,
+                  IpoptIndex* iRow, IpoptIndex* jCol, Number* values) override {
+    if (values == nullptr) {  // structure: dense, row-major
+      for (IpoptIndex r = 0, k = 0; r < m; ++r)
+        for (IpoptIndex c = 0; c < n; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      return true;
+    }
+    return guarded([&] {
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      Eigen::Map<RowMajor> jacobian(values, m, n);
+      jacobian.topRows(linear_rows()) = problem_.linear_matrix();
+      if (nonlinear_rows() > 0) jacobian.bottomRows(nonlinear_rows()) = problem_.nonlinear_jacobian(point(x, n));
+    });
+  }
+
+  bool eval_h(IpoptIndex n, const Number* x, bool /*new_x*/, Number obj_factor, IpoptIndex /*m*/,
+              const Number* lambda, bool /*new_lambda*/, IpoptIndex /*nele_hess*/, IpoptIndex* iRow,
+              IpoptIndex* jCol, Number* values) override {
+    if (!problem_.has_hessian()) return false;
+    if (values == nullptr) {  // structure: dense lower triangle, row by row
+      for (IpoptIndex r = 0, k = 0; r < n; ++r)
+        for (IpoptIndex c = 0; c <= r; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      return true;
+    }
+    return guarded([&] {
+      // Linear rows have no curvature: only the nonlinear multipliers enter the Hessian.
+      const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_rows(), nonlinear_rows());
+      const cfw::Matrix hessian = problem_.hessian(point(x, n), obj_factor, multipliers);
+      for (IpoptIndex r = 0, k = 0; r < n; ++r)
+        for (IpoptIndex c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
+    });
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, IpoptIndex iter, Number obj_value,
+                             Number inf_pr, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/, Number /*alpha_pr*/,
+                             IpoptIndex /*ls_trials*/, const Ipopt::IpoptData* /*ip_data*/,
+                             Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    history_.push_back({iter, obj_value, inf_pr});
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, IpoptIndex n, const Number* x,
+                         const Number* /*z_L*/, const Number* /*z_U*/, IpoptIndex /*m*/,
+                         const Number* /*g*/, const Number* /*lambda*/, Number obj_value,
+                         const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    solution_ = point(x, n);
+    solution_objective_ = obj_value;
+    finalized_ = true;
+  }
+
+  bool finalized() const { return finalized_; }
+  const cfw::Vector& solution() const { return solution_; }
+  double solution_objective() const { return solution_objective_; }
+  std::vector<cfw::IterationRecord>& history() { return history_; }
+  const std::string& first_error() const { return first_error_; }
+
+ private:
+  static Eigen::Map<const cfw::Vector> point(const Number* x, IpoptIndex n) {
+    return Eigen::Map<const cfw::Vector>(x, n);
+  }
+  IpoptIndex variables() const { return static_cast<IpoptIndex>(problem_.variable_count()); }
+  IpoptIndex linear_rows() const { return static_cast<IpoptIndex>(problem_.linear_count()); }
+  IpoptIndex nonlinear_rows() const { return static_cast<IpoptIndex>(problem_.nonlinear_count()); }
+  IpoptIndex constraints() const { return linear_rows() + nonlinear_rows(); }
+  // Ipopt marks a missing side by a value at or beyond nlp_{lower,upper}_bound_inf.
+  double lower_side(double value) const { return std::isinf(value) ? lower_infinity_ : value; }
+  double upper_side(double value) const { return std::isinf(value) ? upper_infinity_ : value; }
+
+  bool remember(const std::string& error) {
+    if (first_error_.empty()) first_error_ = error;
+    return false;
+  }
+  // An evaluation that throws becomes "cannot evaluate here" for Ipopt, which then shortens its
+  // step; the first reason is kept for the summary.
+  template <class Evaluate>
+  bool guarded(Evaluate&& evaluate) {
+    try {
+      evaluate();
+      return true;
+    } catch (const std::exception& error) {
+      return remember(std::string("evaluation failed: ") + error.what());
+    }
+  }
+
+  const cfw::Problem& problem_;
+  const double lower_infinity_, upper_infinity_;
+  cfw::Vector solution_;
+  double solution_objective_ = 0;
+  bool finalized_ = false;
+  std::vector<cfw::IterationRecord> history_;
+  std::string first_error_;
+};
+
+}  // namespace
+
+class IpoptSolver : public cfw::Solver {
+ public:
+  static cfw::PluginInfo info() {
+    using cfw::OptionType;
+    return {cfw::PluginKind::solver,
+            "ipopt",
+            "1.0.0",
+            "Interior-point NLP solver Ipopt with exact or limited-memory Hessian",
+            {{"tol", OptionType::real, "1e-10", "Ipopt's relative convergence tolerance (tol)", {}},
+             {"max_iter", OptionType::integer, "3000", "maximum number of Ipopt iterations", {}},
+             {"print_level", OptionType::integer, "0",
+              "Ipopt's output verbosity on stdout, 0 (silent) to 12", {}},
+             {"max_cpu_time", OptionType::real, "1e6", "CPU-time limit in seconds", {}}},
+            "ipopt"};
+  }
+
+  // Every option is checked against Ipopt's registry here, so that a bad one fails before solving.
+  explicit IpoptSolver(const cfw::Options& options) : application_(new Ipopt::IpoptApplication()) {
+    set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
+    for (const auto& spec : info().options) set(spec.name, options.text(spec.name), spec.name);
+    bool option_file_given = false;
+    for (const auto& [name, value] : options.native()) {
+      const std::string key = "ipopt." + name;
+      for (const auto& spec : info().options)
+        if (spec.name == name && options.is_given(name))
+          throw cfw::OptionError(kOwner + ": option " + name + " is given twice, as " + name + " and " + key);
+      set(name, value, key);
+      if (name == "option_file_name") option_file_given = true;
+      if (name == "hessian_approximation") hessian_approximation_given_ = true;
+    }
+    // Initialize("") skips Ipopt's implicit read of ./ipopt.opt, which would make results depend
+    // on the working directory; ipopt.option_file_name asks for a file explicitly.
+    const auto status = option_file_given ? application_->Initialize() : application_->Initialize(std::string());
+    if (status != Ipopt::Solve_Succeeded)
+      throw cfw::OptionError(kOwner + ": Ipopt could not initialise (" + meaning(status).name +
+                             "); check ipopt.option_file_name and ipopt.output_file");
+  }
+
+  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+    if (!hessian_approximation_given_) {
+      application_->Options()->SetStringValue("hessian_approximation",
+                                              problem.has_hessian() ? "exact" : "limited-memory");
+    } else if (!problem.has_hessian()) {
+      std::string approximation;
+      application_->Options()->GetStringValue("hessian_approximation", approximation, "");
+      if (approximation == "exact")
+        throw cfw::OptionError(kOwner + ": ipopt.hessian_approximation=exact, but the objective has no Hessian");
+    }
+
+    cfw::SolverSummary summary;
+    summary.solver = "ipopt";
+    summary.x = problem.start();
+    Number lower_infinity = -1e19, upper_infinity = 1e19;
+    application_->Options()->GetNumericValue("nlp_lower_bound_inf", lower_infinity, "");
+    application_->Options()->GetNumericValue("nlp_upper_bound_inf", upper_infinity, "");
+    auto* adapter = new ProblemAdapter(problem, lower_infinity, upper_infinity);
+    const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
+
+    try {
+      summary.initial_objective = summary.objective = problem.objective(problem.start());
+      const StatusMeaning outcome = meaning(application_->OptimizeTNLP(owner));
+      summary.status = outcome.status;
+      summary.backend_status = outcome.name;
+      summary.message = outcome.message;
+      if (!cfw::is_success(summary.status) && !adapter->first_error().empty())
+        summary.message += " First " + adapter->first_error();
+    } catch (const Ipopt::IpoptException& error) {
+      summary.status = cfw::SolverStatus::failed;
+      summary.backend_status = "IpoptException";
+      summary.message = "Ipopt threw an exception: " + error.Message();
+    } catch (const std::exception& error) {
+      summary.status = cfw::SolverStatus::failed;
+      summary.backend_status = "NonIpopt_Exception_Thrown";
+      summary.message = std::string("exception during the solve: ") + error.what();
+    }
+
+    if (adapter->finalized()) {
+      summary.x = adapter->solution();
+      summary.objective = adapter->solution_objective();
+    }
+    summary.history = std::move(adapter->history());
+    // Iteration 0 is the starting point, so the last index is the number of iterations taken.
+    if (!summary.history.empty()) summary.iterations = summary.history.back().iteration;
+    return summary;
+  }
+
+ private:
+  // Sets an Ipopt option from text with the setter its registered type needs; `key` is how the
+  // user wrote it. Values are checked first because Ipopt's own setters print their complaints.
+  void set(const std::string& name, const std::string& value, const std::string& key) {
+    const auto registered = application_->RegOptions()->GetOption(name);
+    if (Ipopt::IsNull(registered)) {
+      std::vector<std::string> names;
+      for (const auto& entry : application_->RegOptions()->RegisteredOptionsList()) names.push_back(entry.first);
+      const std::string suggestion = cfw::closest_match(name, names);
+      throw cfw::OptionError(kOwner + ": Ipopt has no option '" + name + "' (from " + key + ")" +
+                             (suggestion.empty() ? "" : "; did you mean 'ipopt." + suggestion + "'?"));
+    }
+    const auto invalid = [&](const std::string& reason) {
+      return cfw::OptionError(kOwner + ": option " + key + "=" + value + " is invalid: " + reason);
+    };
+    const char* begin = value.data();
+    const char* end = begin + value.size();
+    bool accepted = false;
+    switch (registered->Type()) {
+      case Ipopt::OT_Number: {
+        double number = 0;
+        const auto [stop, error] = std::from_chars(begin, end, number);
+        if (error != std::errc() || stop != end || std::isnan(number)) throw invalid("expected a number");
+        if (!registered->IsValidNumberSetting(number)) throw invalid("out of Ipopt's range" + range(*registered));
+        accepted = application_->Options()->SetNumericValue(name, number);
+        break;
+      }
+      case Ipopt::OT_Integer: {
+        long integer = 0;
+        const auto [stop, error] = std::from_chars(begin, end, integer);
+        if (error != std::errc() || stop != end || integer < std::numeric_limits<IpoptIndex>::min() ||
+            integer > std::numeric_limits<IpoptIndex>::max())
+          throw invalid("expected an integer");
+        if (!registered->IsValidIntegerSetting(static_cast<IpoptIndex>(integer)))
+          throw invalid("out of Ipopt's range" + range(*registered));
+        accepted = application_->Options()->SetIntegerValue(name, static_cast<IpoptIndex>(integer));
+        break;
+      }
+      case Ipopt::OT_String: {
+        if (!registered->IsValidStringSetting(value)) {
+          std::string settings;
+          for (const auto& setting : registered->GetValidStrings())
+            settings += (settings.empty() ? "" : ", ") + setting.value_;
+          throw invalid("expected one of " + settings);
+        }
+        accepted = application_->Options()->SetStringValue(name, registered->MapStringSetting(value));
+        break;
+      }
+      case Ipopt::OT_Unknown: break;
+    }
+    if (!accepted) throw invalid("Ipopt refused it");
+  }
+
+  static std::string range(const Ipopt::RegisteredOption& option) {
+    const bool integer = option.Type() == Ipopt::OT_Integer;
+    std::string text;
+    if (option.HasLower())
+      text += (!integer && option.LowerStrict() ? " > " : " >= ") +
+              (integer ? std::to_string(option.LowerInteger()) : format_number(option.LowerNumber()));
+    if (option.HasUpper())
+      text += std::string(text.empty() ? "" : " and") + (!integer && option.UpperStrict() ? " < " : " <= ") +
+              (integer ? std::to_string(option.UpperInteger()) : format_number(option.UpperNumber()));
+    return text.empty() ? "" : " (must be" + text + ")";
+  }
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> application_;
+  bool hessian_approximation_given_ = false;
+};
+
+CFW_EXPORT_SOLVER(IpoptSolver)

@@ -1,0 +1,388 @@
+// NLopt as a cfw solver: SLSQP, MMA, CCSAQ, COBYLA or AUGLAG on cfw::Problem, with constraint
+// rows turned into NLopt's  c(x) <= 0  and  h(x) = 0  forms.
+#include <cfw/error.hpp>
+#include <cfw/plugin.hpp>
+
+#include <nlopt.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+const std::string kOwner = "solver nlopt";
+
+// A point counts as feasible for keeping it as the best one (and for accepting a round-off stop).
+constexpr double kFeasibilityTolerance = 1e-8;
+
+struct AlgorithmChoice {
+  const char* name;
+  nlopt::algorithm algorithm;
+  bool equalities;  // whether NLopt accepts equality constraints for it
+};
+
+const std::vector<AlgorithmChoice>& algorithms() {
+  static const std::vector<AlgorithmChoice> table = {{"slsqp", nlopt::LD_SLSQP, true},
+                                                     {"mma", nlopt::LD_MMA, false},
+                                                     {"ccsaq", nlopt::LD_CCSAQ, false},
+                                                     {"cobyla", nlopt::LN_COBYLA, true},
+                                                     {"auglag", nlopt::AUGLAG, true}};
+  return table;
+}
+
+// AUGLAG folds the constraints into its penalty, so its subsidiary optimizer only sees bounds.
+const std::vector<AlgorithmChoice>& local_algorithms() {
+  static const std::vector<AlgorithmChoice> table = {{"lbfgs", nlopt::LD_LBFGS, false},
+                                                     {"slsqp", nlopt::LD_SLSQP, true},
+                                                     {"mma", nlopt::LD_MMA, false},
+                                                     {"ccsaq", nlopt::LD_CCSAQ, false},
+                                                     {"cobyla", nlopt::LN_COBYLA, true}};
+  return table;
+}
+
+std::vector<std::string> names(const std::vector<AlgorithmChoice>& table) {
+  std::vector<std::string> result;
+  for (const auto& choice : table) result.push_back(choice.name);
+  return result;
+}
+
+const AlgorithmChoice& find(const std::vector<AlgorithmChoice>& table, const std::string& name) {
+  for (const auto& choice : table)
+    if (name == choice.name) return choice;
+  throw cfw::OptionError(kOwner + ": unknown algorithm '" + name + "'");  // the option table prevents this
+}
+
+const char* result_name(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
+    default: return "NLOPT_FAILURE";  // failures arrive as exceptions, not results
+  }
+}
+
+cfw::SolverStatus result_status(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS:
+    case nlopt::STOPVAL_REACHED:
+    case nlopt::FTOL_REACHED:
+    case nlopt::XTOL_REACHED: return cfw::SolverStatus::converged;
+    case nlopt::MAXEVAL_REACHED: return cfw::SolverStatus::iteration_limit;
+    case nlopt::MAXTIME_REACHED: return cfw::SolverStatus::time_limit;
+    default: return cfw::SolverStatus::failed;
+  }
+}
+
+const char* result_message(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS: return "NLopt reports success.";
+    case nlopt::STOPVAL_REACHED: return "Objective reached the stop value.";
+    case nlopt::FTOL_REACHED: return "Objective change fell below ftol_rel or ftol_abs.";
+    case nlopt::XTOL_REACHED: return "Step fell below xtol_rel.";
+    case nlopt::MAXEVAL_REACHED: return "Maximum number of evaluations reached.";
+    case nlopt::MAXTIME_REACHED: return "Time limit reached.";
+    default: return "NLopt failed.";
+  }
+}
+
+// State shared by the callbacks of one solve: evaluation count, best point and history.
+struct Run {
+  explicit Run(const cfw::Problem& problem) : problem(problem) {}
+  const cfw::Problem& problem;
+  nlopt::opt* optimizer = nullptr;  // to stop NLopt when an evaluation throws
+  long evaluations = 0;
+  bool has_best = false;
+  double best_objective = 0, best_violation = 0;
+  cfw::Vector best_x;
+  std::vector<cfw::IterationRecord> history;
+  std::string error;
+
+  // Feasible beats infeasible; among feasible points the lower objective, among infeasible ones
+  // the smaller violation. Only improvements enter the history.
+  void consider(const cfw::VectorRef& x, double objective) {
+    const bool best_feasible = has_best && best_violation <= kFeasibilityTolerance;
+    if (best_feasible && objective >= best_objective) return;  // spares the violation check
+    const double violation = problem.constraint_violation(x);
+    const bool feasible = violation <= kFeasibilityTolerance;
+    const bool better = !has_best || (feasible && (!best_feasible || objective < best_objective)) ||
+                        (!feasible && !best_feasible && violation < best_violation);
+    if (!better) return;
+    has_best = true;
+    best_objective = objective;
+    best_violation = violation;
+    best_x = x;
+    history.push_back({evaluations, objective, violation});
+  }
+
+  void fail(const std::exception& exception) {
+    if (error.empty()) error = std::string("evaluation failed: ") + exception.what();
+    optimizer->force_stop();
+  }
+};
+
+double objective_callback(unsigned n, const double* x, double* gradient, void* data) {
+  auto& run = *static_cast<Run*>(data);
+  try {
+    const Eigen::Map<const cfw::Vector> point(x, n);
+    const double value = run.problem.objective(point);
+    if (gradient != nullptr) Eigen::Map<cfw::Vector>(gradient, n) = run.problem.gradient(point);
+    ++run.evaluations;
+    run.consider(point, value);
+    return value;
+  } catch (const std::exception& exception) {
+    run.fail(exception);
+    return HUGE_VAL;
+  }
+}
+
+// One row of NLopt's form  sign * (g(x) - bound)  (<= 0 or = 0), g a linear or nonlinear row.
+struct Row {
+  bool nonlinear;
+  cfw::Index index;
+  double sign, bound;
+};
+
+struct RowBlock {
+  Run* run = nullptr;
+  std::vector<Row> rows;
+  std::vector<double> tolerances;
+  bool any_nonlinear = false;
+
+  void add(bool nonlinear, cfw::Index index, double sign, double bound, double tolerance) {
+    rows.push_back({nonlinear, index, sign, bound});
+    // Scaled so that large right-hand sides are not held to an absolute 1e-10.
+    tolerances.push_back(tolerance * std::max(1.0, std::abs(bound)));
+    any_nonlinear = any_nonlinear || nonlinear;
+  }
+};
+
+void constraint_callback(unsigned m, double* result, unsigned n, const double* x, double* gradient,
+                         void* data) {
+  const auto& block = *static_cast<RowBlock*>(data);
+  const cfw::Problem& problem = block.run->problem;
+  try {
+    const Eigen::Map<const cfw::Vector> point(x, n);
+    const cfw::Vector linear = problem.linear_matrix() * point;
+    const cfw::Vector nonlinear = block.any_nonlinear ? problem.nonlinear(point) : cfw::Vector();
+    cfw::Matrix nonlinear_jacobian;
+    if (block.any_nonlinear && gradient != nullptr) nonlinear_jacobian = problem.nonlinear_jacobian(point);
+    // NLopt wants the gradient as an m x n row-major array.
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::Map<RowMajor> jacobian(gradient, gradient != nullptr ? m : 0, n);
+    for (unsigned k = 0; k < m; ++k) {
+      const Row& row = block.rows[k];
+      result[k] = row.sign * ((row.nonlinear ? nonlinear[row.index] : linear[row.index]) - row.bound);
+      if (gradient == nullptr) continue;
+      if (row.nonlinear)
+        jacobian.row(k) = row.sign * nonlinear_jacobian.row(row.index);
+      else
+        jacobian.row(k) = row.sign * problem.linear_matrix().row(row.index);
+    }
+  } catch (const std::exception& exception) {
+    block.run->fail(exception);
+  }
+}
+
+bool parse_number(const std::string& text, double& value) {
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  return error == std::errc() && stop == end && std::isfinite(value);
+}
+
+}  // namespace
+
+class NloptSolver : public cfw::Solver {
+ public:
+  static cfw::PluginInfo info() {
+    using cfw::OptionType;
+    return {cfw::PluginKind::solver,
+            "nlopt",
+            "1.0.0",
+            "NLopt local optimizers: SLSQP, MMA, CCSAQ, COBYLA and augmented Lagrangian",
+            {{"algorithm", OptionType::choice, "slsqp",
+              "slsqp (LD_SLSQP), mma (LD_MMA), ccsaq (LD_CCSAQ), cobyla (LN_COBYLA, derivative-free) "
+              "or auglag (AUGLAG around local_algorithm); mma and ccsaq take no equality constraints",
+              names(algorithms())},
+             {"local_algorithm", OptionType::choice, "lbfgs",
+              "subsidiary optimizer of algorithm=auglag: lbfgs (LD_LBFGS), slsqp, mma, ccsaq or cobyla",
+              names(local_algorithms())},
+             {"ftol_rel", OptionType::real, "1e-12", "stop when the objective changes by less than this, "
+              "relative to its value (0 = off)", {}},
+             {"ftol_abs", OptionType::real, "0", "stop when the objective changes by less than this (0 = off)", {}},
+             {"xtol_rel", OptionType::real, "0", "stop when every variable changes by less than this, "
+              "relative to its value (0 = off)", {}},
+             {"maxeval", OptionType::integer, "100000", "maximum number of objective evaluations (0 = no limit)", {}},
+             {"maxtime", OptionType::real, "0", "time limit in seconds (0 = none)", {}},
+             {"constraint_tol", OptionType::real, "1e-10",
+              "feasibility tolerance of each constraint row, scaled by max(1, |bound|)", {}}},
+            "nlopt"};
+  }
+
+  explicit NloptSolver(const cfw::Options& options)
+      : algorithm_(find(algorithms(), options.text("algorithm"))),
+        local_algorithm_(find(local_algorithms(), options.text("local_algorithm"))),
+        ftol_rel_(non_negative(options, "ftol_rel")),
+        ftol_abs_(non_negative(options, "ftol_abs")),
+        xtol_rel_(non_negative(options, "xtol_rel")),
+        maxtime_(non_negative(options, "maxtime")),
+        constraint_tol_(non_negative(options, "constraint_tol")) {
+    const long maxeval = options.integer("maxeval");
+    if (maxeval < 0 || maxeval > std::numeric_limits<int>::max())
+      throw cfw::OptionError(kOwner + ": option maxeval=" + std::to_string(maxeval) +
+                             " is invalid: expected 0 (no limit) or a positive int");
+    maxeval_ = static_cast<int>(maxeval);
+    // Silently ignoring it would leave the user believing they chose the inner optimizer.
+    if (options.is_given("local_algorithm") && algorithm_.algorithm != nlopt::AUGLAG)
+      throw cfw::OptionError(kOwner + ": option local_algorithm is only used by algorithm=auglag, not " +
+                             algorithm_.name);
+    for (const auto& [name, text] : options.native()) {
+      double value = 0;
+      if (!parse_number(text, value))
+        throw cfw::OptionError(kOwner + ": option nlopt." + name + "=" + text +
+                               " is invalid: NLopt's algorithm parameters are numbers");
+      native_.emplace_back(name, value);
+    }
+  }
+
+  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+    const cfw::Index n = problem.variable_count();
+    Run run(problem);
+    RowBlock inequalities, equalities;
+    inequalities.run = equalities.run = &run;
+    split_rows(problem, inequalities, equalities);
+    if (!equalities.rows.empty() && !algorithm_.equalities)
+      throw cfw::OptionError(kOwner + ": algorithm " + algorithm_.name + " cannot handle the " +
+                             std::to_string(equalities.rows.size()) +
+                             " equality constraint(s) (rows with lower == upper); use slsqp, cobyla or auglag");
+
+    cfw::SolverSummary summary;
+    summary.solver = std::string("nlopt ") + algorithm_.name +
+                     (algorithm_.algorithm == nlopt::AUGLAG ? std::string("+") + local_algorithm_.name : "");
+    summary.x = problem.start();
+    try {
+      summary.initial_objective = summary.objective = problem.objective(problem.start());
+      nlopt::opt optimizer(algorithm_.algorithm, static_cast<unsigned>(n));  // callbacks point at it: never moved
+      run.optimizer = &optimizer;
+      configure(optimizer, problem, run, inequalities, equalities);
+
+      // NLopt rejects a start outside the bounds as an invalid argument.
+      const cfw::Vector start = problem.start().cwiseMax(problem.lower()).cwiseMin(problem.upper());
+      std::vector<double> x(start.data(), start.data() + n);
+      double objective = 0;
+      try {
+        const nlopt::result result = optimizer.optimize(x, objective);
+        summary.status = result_status(result);
+        summary.backend_status = result_name(result);
+        summary.message = result_message(result);
+        summary.x = Eigen::Map<const cfw::Vector>(x.data(), n);
+        summary.objective = objective;
+      } catch (const nlopt::roundoff_limited&) {
+        summary.backend_status = "NLOPT_ROUNDOFF_LIMITED";
+        keep_best(summary, run);
+        if (run.has_best && run.best_violation <= kFeasibilityTolerance) {
+          summary.status = cfw::SolverStatus::acceptable;
+          summary.message = "Stopped by round-off at a feasible point; NLopt notes the result is usually "
+                            "still useful.";
+        } else {
+          summary.status = cfw::SolverStatus::numerical_failure;
+          summary.message = "Stopped by round-off before reaching a feasible point.";
+        }
+      }
+    } catch (const nlopt::forced_stop&) {
+      fail(summary, run, "NLOPT_FORCED_STOP", run.error.empty() ? "NLopt was forced to stop." : run.error);
+    } catch (const std::invalid_argument& error) {
+      fail(summary, run, "NLOPT_INVALID_ARGS", std::string("NLopt rejected its arguments: ") + error.what());
+    } catch (const std::bad_alloc&) {
+      fail(summary, run, "NLOPT_OUT_OF_MEMORY", "NLopt ran out of memory.");
+    } catch (const std::exception& error) {
+      fail(summary, run, "NLOPT_FAILURE", std::string("NLopt failed: ") + error.what());
+    }
+    summary.iterations = run.evaluations;
+    summary.history = std::move(run.history);
+    return summary;
+  }
+
+ private:
+  static double non_negative(const cfw::Options& options, const std::string& name) {
+    const double value = options.real(name);
+    if (value < 0)
+      throw cfw::OptionError(kOwner + ": option " + name + "=" + options.text(name) +
+                             " is invalid: expected a number >= 0");
+    return value;
+  }
+
+  // Each finite side of a row becomes an inequality; a row with equal sides one equality.
+  void split_rows(const cfw::Problem& problem, RowBlock& inequalities, RowBlock& equalities) const {
+    const auto add = [&](bool nonlinear, cfw::Index index, double lower, double upper) {
+      if (lower == upper) {
+        equalities.add(nonlinear, index, 1.0, lower, constraint_tol_);
+        return;
+      }
+      if (std::isfinite(upper)) inequalities.add(nonlinear, index, 1.0, upper, constraint_tol_);
+      if (std::isfinite(lower)) inequalities.add(nonlinear, index, -1.0, lower, constraint_tol_);
+    };
+    for (cfw::Index r = 0; r < problem.linear_count(); ++r)
+      add(false, r, problem.linear_lower()[r], problem.linear_upper()[r]);
+    for (cfw::Index r = 0; r < problem.nonlinear_count(); ++r)
+      add(true, r, problem.nonlinear_lower()[r], problem.nonlinear_upper()[r]);
+  }
+
+  void stopping(nlopt::opt& optimizer) const {
+    optimizer.set_ftol_rel(ftol_rel_);
+    optimizer.set_ftol_abs(ftol_abs_);
+    optimizer.set_xtol_rel(xtol_rel_);
+    optimizer.set_maxeval(maxeval_);
+    optimizer.set_maxtime(maxtime_);
+  }
+
+  void configure(nlopt::opt& optimizer, const cfw::Problem& problem, Run& run, RowBlock& inequalities,
+                 RowBlock& equalities) const {
+    const cfw::Index n = problem.variable_count();
+    optimizer.set_lower_bounds(std::vector<double>(problem.lower().data(), problem.lower().data() + n));
+    optimizer.set_upper_bounds(std::vector<double>(problem.upper().data(), problem.upper().data() + n));
+    optimizer.set_min_objective(objective_callback, &run);
+    if (!inequalities.rows.empty())
+      optimizer.add_inequality_mconstraint(constraint_callback, &inequalities, inequalities.tolerances);
+    if (!equalities.rows.empty())
+      optimizer.add_equality_mconstraint(constraint_callback, &equalities, equalities.tolerances);
+    stopping(optimizer);
+    if (algorithm_.algorithm == nlopt::AUGLAG) {
+      nlopt::opt local(local_algorithm_.algorithm, static_cast<unsigned>(n));
+      stopping(local);
+      optimizer.set_local_optimizer(local);
+    }
+    for (const auto& [name, value] : native_) optimizer.set_param(name.c_str(), value);
+  }
+
+  static void keep_best(cfw::SolverSummary& summary, const Run& run) {
+    if (!run.has_best) return;
+    summary.x = run.best_x;
+    summary.objective = run.best_objective;
+  }
+
+  static void fail(cfw::SolverSummary& summary, const Run& run, const char* backend_status,
+                   const std::string& message) {
+    summary.status = cfw::SolverStatus::failed;
+    summary.backend_status = backend_status;
+    summary.message = message;
+    keep_best(summary, run);
+  }
+
+  const AlgorithmChoice& algorithm_;
+  const AlgorithmChoice& local_algorithm_;
+  double ftol_rel_, ftol_abs_, xtol_rel_, maxtime_, constraint_tol_;
+  int maxeval_ = 0;
+  std::vector<std::pair<std::string, double>> native_;
+};
+
+CFW_EXPORT_SOLVER(NloptSolver)
