@@ -17,6 +17,7 @@ add_library(cfw SHARED
   src/reactions.cpp
   src/interfaces.cpp
   src/problem.cpp
+  src/optimization.cpp
   src/summary.cpp
   src/registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_robot.cpp)

@@ -20,22 +20,34 @@ std::string read_text_file(const std::string& path, const char* what) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::string temporary = fmt::format("{}.tmp.{}", path, ::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot create output file", path));
+  write_files_atomically({{path, contents}});
+}
+
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temporaries;
+  const auto discard = [&temporaries] {
+    for (const auto& temporary : temporaries) std::remove(temporary.c_str());
+  };
+  for (const auto& [path, contents] : files) {
+    temporaries.push_back(fmt::format("{}.tmp.{}", path, ::getpid()));
+    std::ofstream out(temporaries.back(), std::ios::binary | std::ios::trunc);
+    if (!out) {
+      discard();
+      throw Error(fmt::format("{}: cannot create output file", path));
+    }
     out << contents;
     out.flush();
     if (!out) {
       out.close();
-      std::remove(temporary.c_str());
+      discard();
       throw Error(fmt::format("{}: error while writing output file", path));
     }
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw Error(fmt::format("{}: cannot move the output file into place", path));
-  }
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (std::rename(temporaries[i].c_str(), files[i].first.c_str()) != 0) {
+      discard();
+      throw Error(fmt::format("{}: cannot move the output file into place", files[i].first));
+    }
 }
 
 }  // namespace cfw

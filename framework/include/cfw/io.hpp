@@ -2,6 +2,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cfw {
 
@@ -11,5 +13,9 @@ std::string read_text_file(const std::string& path, const char* what);
 // Writes `contents` to a temporary file beside `path` and renames it into place, so that a reader
 // sees the old file or the whole new one, never half of it. Throws Error naming the path.
 void write_file_atomically(const std::string& path, const std::string& contents);
+
+// The same for several files: every temporary is written before any is renamed, so a failure
+// while writing leaves none of them.
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace cfw

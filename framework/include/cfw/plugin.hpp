@@ -46,13 +46,13 @@ template <class Interface, class Impl>
 Interface* create(const Options& options) {
   return new Impl(options);
 }
-template <class Impl>
-constexpr PluginDescriptor make_descriptor(PluginKind kind) {
-  PluginDescriptor d{kPluginApiVersion, sizeof(PluginDescriptor), alignof(PluginDescriptor), kind,
+template <PluginKind Kind, class Impl>
+PluginDescriptor make_descriptor() {
+  PluginDescriptor d{kPluginApiVersion, sizeof(PluginDescriptor), alignof(PluginDescriptor), Kind,
                      &Impl::info, nullptr, nullptr, nullptr};
-  if (kind == PluginKind::model) d.create_model = &create<Model, Impl>;
-  if (kind == PluginKind::objective) d.create_objective = &create<Objective, Impl>;
-  if (kind == PluginKind::solver) d.create_solver = &create<Solver, Impl>;
+  if constexpr (Kind == PluginKind::model) d.create_model = &create<Model, Impl>;
+  if constexpr (Kind == PluginKind::objective) d.create_objective = &create<Objective, Impl>;
+  if constexpr (Kind == PluginKind::solver) d.create_solver = &create<Solver, Impl>;
   return d;
 }
 }  // namespace detail
@@ -65,7 +65,7 @@ constexpr PluginDescriptor make_descriptor(PluginKind kind) {
   extern "C" __attribute__((visibility("default"))) const ::cfw::PluginDescriptor*            \
   cfw_plugin_descriptor() {                                                                    \
     static const ::cfw::PluginDescriptor descriptor =                                          \
-        ::cfw::detail::make_descriptor<Impl>(::cfw::PluginKind::KIND);                         \
+        ::cfw::detail::make_descriptor<::cfw::PluginKind::KIND, Impl>();                 \
     return &descriptor;                                                                        \
   }
 #define CFW_EXPORT_MODEL(Impl) CFW_PLUGIN_EXPORT_AS(model, Impl)

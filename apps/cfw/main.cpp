@@ -1,0 +1,176 @@
+// cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
+#include "report.hpp"
+
+#include <cfw/error.hpp>
+#include <cfw/io.hpp>
+#include <cfw/optimization.hpp>
+#include <cfw/registry.hpp>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace {
+
+// Documented in README.md ("Exit codes").
+enum ExitCode : int {
+  exit_success = 0,
+  exit_internal_error = 1,
+  exit_bad_input = 2,
+  exit_plugin_error = 3,
+  exit_not_converged = 4,
+};
+
+struct InputOptions {
+  std::string robot, trajectory, output, csv_directory;
+  std::vector<std::string> plugin_path;
+};
+
+void add_input_options(CLI::App& command, InputOptions& input) {
+  command.add_option("--robot", input.robot, "robot file (YAML); default: the paper's PUMA 560");
+  command.add_option("--trajectory", input.trajectory,
+                     "trajectory file (.yaml cycloidal, or .csv samples); default: eq. (28), 1001 samples");
+  command.add_option("--output", input.output, "write the result as JSON to this file");
+  command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory");
+  command.add_option("--plugin-path", input.plugin_path, "directory searched for plugins first (repeatable)");
+}
+
+cfw::Robot load_robot(const InputOptions& input) {
+  return input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot);
+}
+
+cfw::Trajectory load_trajectory(const InputOptions& input, const cfw::Robot& robot) {
+  return input.trajectory.empty() ? cfw::default_trajectory(robot.joint_count())
+                                  : cfw::load_trajectory(input.trajectory, robot.joint_count());
+}
+
+cfw::OptionAssignments assignments(const std::vector<std::string>& texts, const char* flag) {
+  cfw::OptionAssignments result;
+  for (const auto& text : texts) result.push_back(cfw::parse_assignment(text, flag));
+  return result;
+}
+
+// Output files, all written only once everything they hold has been computed.
+using OutputFiles = std::vector<std::pair<std::string, std::string>>;
+
+void add_csv(OutputFiles& files, const std::string& directory, const std::string& name, const cfw::Robot& robot,
+             const cfw::Trajectory& trajectory, const cfw::ReactionHistory& history) {
+  files.emplace_back((std::filesystem::path(directory) / name).string(),
+                     cfw::report::reactions_csv(robot, trajectory, history));
+}
+
+void write_outputs(const OutputFiles& files, const std::string& csv_directory) {
+  if (!csv_directory.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(csv_directory, error);
+    if (error) throw cfw::Error(fmt::format("{}: cannot create CSV directory: {}", csv_directory, error.message()));
+  }
+  cfw::write_files_atomically(files);
+}
+
+int run_command(const InputOptions& input, const std::string& model, const std::string& objective,
+                const std::string& solver, const std::vector<std::string>& model_options,
+                const std::vector<std::string>& objective_options, const std::vector<std::string>& solver_options) {
+  const cfw::PluginRegistry registry(input.plugin_path);
+  cfw::OptimizationRequest request;
+  request.robot = load_robot(input);
+  request.trajectory = load_trajectory(input, request.robot);
+  request.model = model;
+  request.objective = objective;
+  request.solver = solver;
+  request.model_options = assignments(model_options, "--model-opt");
+  request.objective_options = assignments(objective_options, "--objective-opt");
+  request.solver_options = assignments(solver_options, "--solver-opt");
+
+  const cfw::OptimizationResult result = cfw::optimize(registry, request);
+  if (!cfw::is_success(result.summary.status)) {
+    std::fputs(result.summary.full().c_str(), stderr);
+    std::fputs(fmt::format("error: solver {} did not converge ({}); best point found:\n  {}\nno output written\n",
+                           solver, cfw::to_string(result.summary.status),
+                           fmt::join(result.summary.x.data(), result.summary.x.data() + result.summary.x.size(), " "))
+                   .c_str(),
+               stderr);
+    return exit_not_converged;
+  }
+  OutputFiles files;
+  if (!input.output.empty()) files.emplace_back(input.output, cfw::report::run_json(request, result));
+  if (!input.csv_directory.empty()) {
+    add_csv(files, input.csv_directory, "original.csv", request.robot, request.trajectory, result.original_history);
+    add_csv(files, input.csv_directory, "optimized.csv", result.optimized_robot, request.trajectory,
+            result.optimized_history);
+  }
+  write_outputs(files, input.csv_directory);
+  std::fputs(cfw::report::run_text(request, result).c_str(), stdout);
+  return exit_success;
+}
+
+int analyze_command(const InputOptions& input) {
+  const cfw::Robot robot = load_robot(input);
+  const cfw::Trajectory trajectory = load_trajectory(input, robot);
+  const cfw::ReactionHistory history = cfw::reaction_history(robot, trajectory);
+  const cfw::RmsTable rms = cfw::rms_table(history);
+  OutputFiles files;
+  if (!input.output.empty()) files.emplace_back(input.output, cfw::report::analysis_json(robot, trajectory, rms));
+  if (!input.csv_directory.empty()) add_csv(files, input.csv_directory, "reactions.csv", robot, trajectory, history);
+  write_outputs(files, input.csv_directory);
+  std::fputs(cfw::report::analysis_text(robot, trajectory, rms).c_str(), stdout);
+  return exit_success;
+}
+
+int plugins_command(const std::vector<std::string>& plugin_path) {
+  const cfw::PluginRegistry registry(plugin_path);
+  std::fputs(cfw::report::plugins_text(registry.list_all(), registry.directories()).c_str(), stdout);
+  return exit_success;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cfw: joint reaction forces of serial manipulators, and link mass designs that minimise them"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "cfw 0.1.0");
+
+  InputOptions run_input, analyze_input;
+  std::string model, objective, solver;
+  std::vector<std::string> model_options, objective_options, solver_options, plugins_path;
+
+  CLI::App* run = app.add_subcommand("run", "optimise the link mass distribution and report original vs optimized");
+  add_input_options(*run, run_input);
+  run->add_option("--model", model, "model plugin, e.g. sevenpoint")->required();
+  run->add_option("--objective", objective, "objective plugin, e.g. rms")->required();
+  run->add_option("--solver", solver, "solver plugin, e.g. ipopt or nlopt")->required();
+  run->add_option("--model-opt", model_options, "model option key=value (repeatable)");
+  run->add_option("--objective-opt", objective_options, "objective option key=value (repeatable)");
+  run->add_option("--solver-opt", solver_options, "solver option key=value (repeatable)");
+
+  CLI::App* analyze = app.add_subcommand("analyze", "reactions of the robot as given, no optimisation");
+  add_input_options(*analyze, analyze_input);
+
+  CLI::App* plugins = app.add_subcommand("plugins", "list every plugin found, with its options");
+  plugins->add_option("--plugin-path", plugins_path, "directory searched for plugins first (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_success : exit_bad_input;
+  }
+
+  try {
+    if (*run) return run_command(run_input, model, objective, solver, model_options, objective_options, solver_options);
+    if (*analyze) return analyze_command(analyze_input);
+    if (*plugins) return plugins_command(plugins_path);
+  } catch (const cfw::PluginError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_plugin_error;
+  } catch (const cfw::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return exit_internal_error;
+  }
+  return exit_internal_error;
+}

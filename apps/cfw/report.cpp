@@ -1,0 +1,203 @@
+#include "report.hpp"
+
+#include <cfw/plugin.hpp>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+namespace cfw::report {
+
+using nlohmann::json;
+
+namespace {
+
+json to_json(const Vector& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+json to_json(const Matrix3& m) {
+  return json::array({{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}});
+}
+
+std::string mode_name(MomentMode mode) { return mode == MomentMode::full ? "full" : "constraint"; }
+
+const Vector& force_rms(const RmsTable& rms, MomentMode mode) {
+  return mode == MomentMode::full ? rms.force : rms.force_constraint;
+}
+const Vector& moment_rms(const RmsTable& rms, MomentMode mode) {
+  return mode == MomentMode::full ? rms.moment : rms.moment_constraint;
+}
+
+json options_json(const OptionAssignments& options) {
+  json object = json::object();
+  for (const auto& [key, value] : options) object[key] = value;
+  return object;
+}
+
+json rms_json(const RmsTable& rms, MomentMode mode) {
+  return {{"force", to_json(force_rms(rms, mode))}, {"moment", to_json(moment_rms(rms, mode))}};
+}
+
+}  // namespace
+
+std::string run_text(const OptimizationRequest& request, const OptimizationResult& result) {
+  const Robot& robot = request.robot;
+  const MomentMode mode = result.moment_mode;
+  std::string out;
+  out += fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
+  out += fmt::format("trajectory  {}, {} samples over {:g} s\n", request.trajectory.source,
+                     request.trajectory.sample_count(), request.trajectory.time[request.trajectory.sample_count() - 1]);
+  out += fmt::format("problem     model {} ({} variables), objective {} (moment={}), solver {}\n\n", request.model,
+                     result.variable_count, request.objective, mode_name(mode), request.solver);
+
+  out += fmt::format("Table 2: RMS reaction force (N) and moment (N m, {}) per joint\n", mode_name(mode));
+  out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", "joint", "f original", "f optimized", "n original",
+                     "n optimized");
+  for (Index i = 0; i < robot.joint_count(); ++i)
+    out += fmt::format("{:>6} {:>14.4f} {:>14.4f} {:>14.4f} {:>14.4f}\n", i + 1, force_rms(result.original_rms, mode)[i],
+                       force_rms(result.optimized_rms, mode)[i], moment_rms(result.original_rms, mode)[i],
+                       moment_rms(result.optimized_rms, mode)[i]);
+  out += fmt::format("{:>6} {:>14.4f} {:>14.4f}   (objective z: original, optimized)\n\n", "z",
+                     result.original_objective, result.optimized_objective);
+
+  out += "Table 3: optimized mass (kg), COM from O_{i+1} in F_{i+1} (m), inertia about the COM (kg m^2; Ixy.. are "
+         "tensor entries)\n";
+  out += fmt::format("{:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "link", "m", "rx", "ry",
+                     "rz", "Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz");
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const MassProperties& p = result.links[i].properties;
+    const Matrix3& I = p.inertia_com;
+    out += fmt::format("{:>6} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n",
+                       i + 1, p.mass, p.com.x(), p.com.y(), p.com.z(), I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(1, 2),
+                       I(0, 2));
+  }
+  out += "\nSolver\n" + result.summary.full();
+  out += "\nRealizability of the optimized links\n";
+  std::vector<std::string> unrealizable;
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    out += fmt::format("  {:<8} {}\n", robot.links[i].name, result.links[i].realizability.describe());
+    if (!result.links[i].realizability.realizable()) unrealizable.push_back(robot.links[i].name);
+  }
+  if (!unrealizable.empty())
+    out += fmt::format(
+        "warning: this optimum is not physically realizable ({}): no rigid body has these mass properties. "
+        "--model-opt nonnegative=true restricts the design to non-negative point masses, which is always realizable.\n",
+        fmt::join(unrealizable, ", "));
+  return out;
+}
+
+std::string run_json(const OptimizationRequest& request, const OptimizationResult& result) {
+  const MomentMode mode = result.moment_mode;
+  json links = json::array();
+  for (std::size_t i = 0; i < result.links.size(); ++i) {
+    const LinkDesign& link = result.links[i];
+    json points = json::array();
+    for (const auto& point : link.point_masses)
+      points.push_back({{"mass", point.mass}, {"position", to_json(Vector(point.position))}});
+    links.push_back({{"name", request.robot.links[i].name},
+                     {"mass", link.properties.mass},
+                     {"com", to_json(Vector(link.properties.com))},
+                     {"inertia_com", to_json(link.properties.inertia_com)},
+                     {"point_masses", points},
+                     {"realizable", link.realizability.realizable()},
+                     {"inertia_positive_definite", link.realizability.inertia_positive_definite},
+                     {"triangle_inequality", link.realizability.triangle_inequality},
+                     {"pseudo_inertia_psd", link.realizability.pseudo_inertia_psd},
+                     {"principal_moments", to_json(Vector(link.realizability.principal_moments))}});
+  }
+  json history = json::array();
+  for (const auto& record : result.summary.history)
+    history.push_back({{"iteration", record.iteration},
+                       {"objective", record.objective},
+                       {"constraint_violation", record.constraint_violation}});
+  const SolverSummary& s = result.summary;
+  json document = {
+      {"robot", {{"name", request.robot.name}, {"source", request.robot.source}, {"joints", request.robot.joint_count()}}},
+      {"trajectory", {{"source", request.trajectory.source}, {"samples", request.trajectory.sample_count()}}},
+      {"model", {{"name", request.model}, {"options", options_json(request.model_options)}, {"variables", result.variable_count}}},
+      {"objective", {{"name", request.objective}, {"options", options_json(request.objective_options)},
+                     {"moment", mode_name(mode)}}},
+      {"original", {{"objective", result.original_objective}, {"rms", rms_json(result.original_rms, mode)}}},
+      {"optimized",
+       {{"objective", result.optimized_objective}, {"rms", rms_json(result.optimized_rms, mode)}, {"links", links}}},
+      {"solver",
+       {{"name", request.solver},
+        {"options", options_json(request.solver_options)},
+        {"status", to_string(s.status)},
+        {"backend_status", s.backend_status},
+        {"message", s.message},
+        {"iterations", s.iterations},
+        {"evaluations", s.evaluations.objective},
+        {"gradient_evaluations", s.evaluations.gradient},
+        {"hessian_evaluations", s.evaluations.hessian},
+        {"constraint_violation", s.constraint_violation},
+        {"x", to_json(s.x)},
+        {"history", history},
+        {"seconds", s.seconds}}},
+  };
+  return document.dump(2) + "\n";
+}
+
+std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
+  std::string out = fmt::format("robot       {} ({}), {} joints\ntrajectory  {}, {} samples\n\n", robot.name,
+                                robot.source, robot.joint_count(), trajectory.source, trajectory.sample_count());
+  out += "RMS over the trajectory: force |f| (N), moment |n| (N m, full and constraint part), drive effort\n";
+  out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", "joint", "f", "n full", "n constraint", "drive");
+  for (Index i = 0; i < robot.joint_count(); ++i)
+    out += fmt::format("{:>6} {:>12.4f} {:>12.4f} {:>14.4f} {:>12.4f}\n", i + 1, rms.force[i], rms.moment[i],
+                       rms.moment_constraint[i], rms.effort[i]);
+  return out;
+}
+
+std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
+  json document = {
+      {"robot", {{"name", robot.name}, {"source", robot.source}, {"joints", robot.joint_count()}}},
+      {"trajectory", {{"source", trajectory.source}, {"samples", trajectory.sample_count()}}},
+      {"rms",
+       {{"force", to_json(rms.force)},
+        {"force_constraint", to_json(rms.force_constraint)},
+        {"moment", to_json(rms.moment)},
+        {"moment_constraint", to_json(rms.moment_constraint)},
+        {"torque", to_json(rms.effort)}}},
+  };
+  return document.dump(2) + "\n";
+}
+
+std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, const ReactionHistory& history) {
+  std::string out = "time";
+  for (Index j = 1; j <= robot.joint_count(); ++j)
+    out += fmt::format(",f{0}_x,f{0}_y,f{0}_z,n{0}_x,n{0}_y,n{0}_z,f{0},n{0},n{0}_constraint,drive{0}", j);
+  out += "\n";
+  for (Index s = 0; s < trajectory.sample_count(); ++s) {
+    out += fmt::format("{:.17g}", trajectory.time[s]);
+    for (Index j = 0; j < robot.joint_count(); ++j) {
+      const Wrench& w = history.wrench[s][j];
+      out += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", w[0], w[1],
+                         w[2], w[3], w[4], w[5], history.force(s, j), history.moment(s, j),
+                         history.moment_constraint(s, j), history.effort(s, j));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories) {
+  std::string out = fmt::format("plugin search path: {}\n", fmt::join(directories, ":"));
+  for (const auto& entry : entries) {
+    const PluginInfo& info = entry.info;
+    out += fmt::format("\n{} {} {}\n  {}\n  file: {}\n", to_string(info.kind), info.name, info.version, info.summary,
+                       entry.file);
+    for (const auto& shadowed : entry.shadowed) out += fmt::format("  shadows: {}\n", shadowed);
+    for (const auto& option : info.options) {
+      out += fmt::format("  option {} ({}, default {}): {}", option.name, to_string(option.type),
+                         option.default_value.empty() ? "\"\"" : option.default_value, option.help);
+      if (!option.choices.empty()) out += fmt::format(" [{}]", fmt::join(option.choices, "|"));
+      out += "\n";
+    }
+    if (!info.native_option_prefix.empty())
+      out += fmt::format("  option {}.<name>: passed to the back-end, checked against its own options\n",
+                         info.native_option_prefix);
+  }
+  return out;
+}
+
+}  // namespace cfw::report

@@ -1,0 +1,25 @@
+// What `cfw run` and `cfw analyze` print and write: tables, JSON documents, per-sample CSV.
+#pragma once
+
+#include <cfw/optimization.hpp>
+#include <cfw/registry.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cfw::report {
+
+// Table 2 (original vs optimized RMS per joint, and z), Table 3, solver summary, realizability.
+std::string run_text(const OptimizationRequest& request, const OptimizationResult& result);
+std::string run_json(const OptimizationRequest& request, const OptimizationResult& result);
+
+std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms);
+std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms);
+
+// Per-sample reactions: time, then per joint the wrench in F_i, |f|, |n|, |n_c|, drive effort.
+std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, const ReactionHistory& history);
+
+std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories);
+
+}  // namespace cfw::report

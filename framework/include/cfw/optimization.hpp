@@ -1,0 +1,52 @@
+// One optimisation end to end: regressor, model, objective, solver, and the design it returns
+// re-evaluated through the direct Newton-Euler path. Used by `cfw run`, the tests and the bench.
+#pragma once
+
+#include <cfw/dynamics.hpp>
+#include <cfw/registry.hpp>
+#include <cfw/robot.hpp>
+#include <cfw/solver.hpp>
+#include <cfw/trajectory.hpp>
+
+#include <string>
+#include <vector>
+
+namespace cfw {
+
+struct OptimizationRequest {
+  Robot robot;
+  Trajectory trajectory;
+  std::string model, objective, solver;
+  OptionAssignments model_options, objective_options, solver_options;
+};
+
+struct LinkDesign {
+  Eigen::Matrix<double, 10, 1> parameters;
+  MassProperties properties;
+  std::vector<PointMass> point_masses;
+  Realizability realizability;
+};
+
+struct OptimizationResult {
+  MomentMode moment_mode = MomentMode::full;  // the objective's moment option, for the RMS tables
+  Robot optimized_robot;
+  double original_objective = 0;   // at the model's start point, equimomental to the original
+  double optimized_objective = 0;  // at the solver's best point
+  RmsTable original_rms, optimized_rms;               // direct Newton-Euler on each robot
+  ReactionHistory original_history, optimized_history;
+  std::vector<LinkDesign> links;
+  Index variable_count = 0;
+  SolverSummary summary;
+  double setup_seconds = 0;  // regressor, model and objective preparation
+
+  bool all_realizable() const;
+};
+
+// Throws InputError, OptionError or PluginError for set-up faults; a solver that does not
+// converge is reported in summary.status, not thrown.
+OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request);
+
+// The moment mode named by an objective's `moment` option ("full" unless given).
+MomentMode moment_mode_option(const OptionAssignments& objective_options);
+
+}  // namespace cfw

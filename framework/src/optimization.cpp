@@ -1,0 +1,89 @@
+#include <cfw/error.hpp>
+#include <cfw/optimization.hpp>
+#include <cfw/problem.hpp>
+#include <cfw/reactions.hpp>
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+namespace cfw {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+bool OptimizationResult::all_realizable() const {
+  for (const auto& link : links)
+    if (!link.realizability.realizable()) return false;
+  return true;
+}
+
+MomentMode moment_mode_option(const OptionAssignments& objective_options) {
+  MomentMode mode = MomentMode::full;
+  for (const auto& [key, value] : objective_options)
+    if (key == "moment") mode = value == "constraint" ? MomentMode::constraint : MomentMode::full;
+  return mode;
+}
+
+OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request) {
+  const Robot& robot = request.robot;
+  if (request.trajectory.joint_count() != robot.joint_count())
+    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", request.trajectory.source,
+                                 request.trajectory.joint_count(), robot.source, robot.joint_count()));
+  // Load every plugin (and validate every option) before any computation.
+  const auto model = registry.create_model(request.model, request.model_options);
+  const auto objective = registry.create_objective(request.objective, request.objective_options);
+  const auto solver = registry.create_solver(request.solver, request.solver_options);
+
+  OptimizationResult result;
+  result.moment_mode = moment_mode_option(request.objective_options);
+  const auto setup_start = std::chrono::steady_clock::now();
+  const Regressor regressor(robot, request.trajectory);
+  const Parametrisation parametrisation = model->parametrise(robot);
+  const ReactionModel reactions(regressor, parametrisation);
+  objective->prepare(reactions);
+  const Problem problem(parametrisation, *objective);
+  result.setup_seconds = seconds_since(setup_start);
+  result.variable_count = problem.variable_count();
+
+  const double original = problem.objective(parametrisation.start);
+  problem.reset_counts();
+  const auto solve_start = std::chrono::steady_clock::now();
+  result.summary = solver->solve(problem);
+  result.summary.seconds = seconds_since(solve_start);
+  result.summary.evaluations = problem.counts();
+  result.summary.solver = request.solver;
+  if (result.summary.x.size() != problem.variable_count()) {
+    result.summary.status = SolverStatus::failed;
+    result.summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",
+                                         result.summary.x.size(), problem.variable_count());
+    result.summary.x = problem.start();
+  }
+  const Vector& x = result.summary.x;
+  result.summary.constraint_violation = problem.constraint_violation(x);
+  result.original_objective = original;
+  result.optimized_objective = problem.objective(x);
+  result.summary.objective = result.optimized_objective;
+
+  const Vector model_x = x.head(problem.model_variable_count());
+  const Vector parameters = parametrisation.map * model_x + parametrisation.offset;
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    LinkDesign link;
+    link.parameters = parameters.segment<10>(i * kLinkParameters);
+    link.properties = mass_properties(link.parameters);
+    link.point_masses = model->point_masses(model_x, i);
+    link.realizability = check_realizability(link.parameters);
+    result.links.push_back(std::move(link));
+  }
+  result.optimized_robot = robot.with_inertial_parameters(parameters);
+  result.original_history = reaction_history(robot, request.trajectory);
+  result.optimized_history = reaction_history(result.optimized_robot, request.trajectory);
+  result.original_rms = rms_table(result.original_history);
+  result.optimized_rms = rms_table(result.optimized_history);
+  return result;
+}
+
+}  // namespace cfw
