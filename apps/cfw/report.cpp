@@ -46,8 +46,12 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
   out += fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
   out += fmt::format("trajectory  {}, {} samples over {:g} s\n", request.trajectory.source,
                      request.trajectory.sample_count(), request.trajectory.time[request.trajectory.sample_count() - 1]);
-  out += fmt::format("problem     model {} ({} variables), objective {} (moment={}), solver {}\n\n", request.model,
-                     result.variable_count, request.objective, mode_name(mode), request.solver);
+  out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n\n", request.model,
+                     result.variable_count,
+                     result.pinned_directions > 0
+                         ? fmt::format(", {} directions that change no reaction held at the start", result.pinned_directions)
+                         : "",
+                     request.objective, mode_name(mode), request.solver);
 
   out += fmt::format("Table 2: RMS reaction force (N) and moment (N m, {}) per joint\n", mode_name(mode));
   out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", "joint", "f original", "f optimized", "n original",

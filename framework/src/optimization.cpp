@@ -42,12 +42,16 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.moment_mode = moment_mode_option(request.objective_options);
   const auto setup_start = std::chrono::steady_clock::now();
   const Regressor regressor(robot, request.trajectory);
-  const Parametrisation parametrisation = model->parametrise(robot);
+  const Parametrisation model_parametrisation = model->parametrise(robot);
+  validate(model_parametrisation);
+  const std::optional<Reduction> reduction =
+      pin_insensitive_directions(model_parametrisation, ReactionModel(regressor, model_parametrisation));
+  const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
   const ReactionModel reactions(regressor, parametrisation);
   objective->prepare(reactions);
   const Problem problem(parametrisation, *objective);
   result.setup_seconds = seconds_since(setup_start);
-  result.variable_count = problem.variable_count();
+  result.variable_count = model_parametrisation.variable_count() + objective->auxiliary_count();
 
   const double original = problem.objective(parametrisation.start);
   problem.reset_counts();
@@ -68,8 +72,14 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.optimized_objective = problem.objective(x);
   result.summary.objective = result.optimized_objective;
 
-  const Vector model_x = x.head(problem.model_variable_count());
-  const Vector parameters = parametrisation.map * model_x + parametrisation.offset;
+  // Report the design in the model's own variables (undoing any pinning of flat directions).
+  const Index reduced_count = problem.model_variable_count();
+  const Vector model_x = reduction ? reduction->expand(x.head(reduced_count)) : Vector(x.head(reduced_count));
+  Vector full_x(model_x.size() + x.size() - reduced_count);
+  full_x << model_x, x.tail(x.size() - reduced_count);
+  result.summary.x = full_x;
+  result.pinned_directions = reduction ? reduction->basis.rows() - reduction->basis.cols() : 0;
+  const Vector parameters = model_parametrisation.map * model_x + model_parametrisation.offset;
   for (Index i = 0; i < robot.joint_count(); ++i) {
     LinkDesign link;
     link.parameters = parameters.segment<10>(i * kLinkParameters);

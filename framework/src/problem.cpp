@@ -14,7 +14,7 @@ void require_ordered(const Vector& lower, const Vector& upper, const std::vector
   for (Index i = 0; i < lower.size(); ++i)
     if (lower[i] > upper[i]) {
       const std::string name = i < static_cast<Index>(names.size()) ? " (" + names[i] + ")" : "";
-      throw InputError(fmt::format("{} {}{}: lower bound {} is greater than upper bound {}", what, i, name,
+      throw InputError(fmt::format("{} {}{}: lower bound {:.10g} is greater than upper bound {:.10g}", what, i, name,
                                    lower[i], upper[i]));
     }
 }
@@ -24,15 +24,33 @@ double violation(const Vector& value, const Vector& lower, const Vector& upper) 
 }
 }  // namespace
 
+void validate(const Parametrisation& p) {
+  const Index nx = p.variable_count();
+  const auto check = [](const char* what, Index got, Index expected) {
+    if (got != expected) throw PluginError(fmt::format("{} has size {}, expected {}", what, got, expected));
+  };
+  check("model lower bounds", p.lower.size(), nx);
+  check("model upper bounds", p.upper.size(), nx);
+  check("model start point", p.start.size(), nx);
+  check("model parameter offset", p.offset.size(), p.map.rows());
+  check("model linear constraint columns", p.linear.matrix.cols(), nx);
+  check("model linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
+  check("model linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
+  require_not_nan(p.lower, "variable lower bound");
+  require_not_nan(p.upper, "variable upper bound");
+  require_ordered(p.lower, p.upper, p.variable_names, "variable");
+  require_not_nan(p.linear.lower, "linear constraint lower bound");
+  require_not_nan(p.linear.upper, "linear constraint upper bound");
+  if (!p.linear.matrix.allFinite()) throw InputError("linear constraint matrix has a non-finite entry");
+  require_ordered(p.linear.lower, p.linear.upper, p.linear.names, "linear constraint");
+  if (!p.map.allFinite() || !p.offset.allFinite() || !p.start.allFinite())
+    throw PluginError("model map, offset or start point has a non-finite entry");
+}
+
 Problem::Problem(const Parametrisation& p, const Objective& objective) : objective_(objective) {
+  validate(p);
   const Index nx = p.variable_count();
   model_variables_ = nx;
-  check_size("model lower bounds", p.lower.size(), nx);
-  check_size("model upper bounds", p.upper.size(), nx);
-  check_size("model start point", p.start.size(), nx);
-  check_size("model linear constraint columns", p.linear.matrix.cols(), nx);
-  check_size("model linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
-  check_size("model linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
   const Index na = objective.auxiliary_count();
   check_size("objective auxiliary lower bounds", objective.auxiliary_lower().size(), na);
   check_size("objective auxiliary upper bounds", objective.auxiliary_upper().size(), na);
@@ -43,16 +61,12 @@ Problem::Problem(const Parametrisation& p, const Objective& objective) : objecti
   upper_ << p.upper, objective.auxiliary_upper();
   require_not_nan(lower_, "variable lower bound");
   require_not_nan(upper_, "variable upper bound");
-  require_ordered(lower_, upper_, p.variable_names, "variable");
+  require_ordered(lower_, upper_, {}, "variable");
 
   linear_ = Matrix::Zero(p.linear.count(), nx + na);
   linear_.leftCols(nx) = p.linear.matrix;
   linear_lower_ = p.linear.lower;
   linear_upper_ = p.linear.upper;
-  require_not_nan(linear_lower_, "linear constraint lower bound");
-  require_not_nan(linear_upper_, "linear constraint upper bound");
-  if (!linear_.allFinite()) throw InputError("linear constraint matrix has a non-finite entry");
-  require_ordered(linear_lower_, linear_upper_, p.linear.names, "linear constraint");
 
   const NonlinearConstraintBounds nonlinear = objective.constraint_bounds();
   check_size("objective constraint upper bounds", nonlinear.upper.size(), nonlinear.count());
@@ -69,7 +83,7 @@ Problem::Problem(const Parametrisation& p, const Objective& objective) : objecti
     check_size("objective auxiliary start", aux.size(), na);
     start_.tail(na) = aux;
   }
-  if (!start_.allFinite()) throw InputError("start point has a non-finite entry");
+  if (!start_.allFinite()) throw PluginError("objective auxiliary start has a non-finite entry");
 }
 
 void Problem::check_size(const char* what, Index got, Index expected) const {

@@ -35,7 +35,8 @@ struct OptimizationResult {
   RmsTable original_rms, optimized_rms;               // direct Newton-Euler on each robot
   ReactionHistory original_history, optimized_history;
   std::vector<LinkDesign> links;
-  Index variable_count = 0;
+  Index variable_count = 0;     // the model's variables plus the objective's auxiliary ones
+  Index pinned_directions = 0;  // flat directions held at the start point (see Reduction)
   SolverSummary summary;
   double setup_seconds = 0;  // regressor, model and objective preparation
 

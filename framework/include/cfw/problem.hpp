@@ -19,6 +19,10 @@ struct EvaluationCounts {
   long objective = 0, gradient = 0, hessian = 0, constraints = 0, jacobian = 0;
 };
 
+// Checks a model's parametrisation: sizes (PluginError), NaN, and bounds or constraint limits
+// with min > max (InputError naming the variable or constraint).
+void validate(const Parametrisation& parametrisation);
+
 class Problem {
  public:
   // Throws InputError when bounds or constraints are inconsistent (min > max, NaN, sizes).

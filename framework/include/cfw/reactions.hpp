@@ -5,6 +5,7 @@
 #include <cfw/model.hpp>
 #include <cfw/types.hpp>
 
+#include <optional>
 #include <vector>
 
 namespace cfw {
@@ -26,9 +27,34 @@ class ReactionModel {
   // row k*N + t is rows[k] at sample t; the last column is the constant part.
   Matrix affine_rows(Index joint, const std::vector<Index>& rows) const;
 
+  // An orthonormal basis (variables x k) of the design directions that change no reaction row
+  // at any joint or sample: no objective built on the reactions can see them.
+  Matrix insensitive_directions() const;
+
  private:
   const Regressor& regressor_;
   Matrix map_;  // [map | offset]: 10n x (variables+1)
 };
+
+}  // namespace cfw
+
+namespace cfw {
+
+// A parametrisation restricted to x = origin + basis z. When a model's variables have no finite
+// bounds and its linear constraints ignore the insensitive directions, those directions are
+// free and flat: solvers would drift along them (Ipopt's regularised Newton steps blow up).
+// Pinning them at the start point changes no objective value and makes the optimum unique.
+struct Reduction {
+  Matrix basis;   // variables x reduced variables, orthonormal columns
+  Vector origin;  // the model's start point
+  Vector expand(const VectorRef& z) const { return origin + basis * z; }
+};
+
+// Returns the reduction, or std::nullopt when the directions cannot be pinned without changing
+// the problem (finite variable bounds, or constraints that see them) or there are none.
+// `reactions` is the ReactionModel of `parametrisation`.
+std::optional<Reduction> pin_insensitive_directions(const Parametrisation& parametrisation,
+                                                    const ReactionModel& reactions);
+Parametrisation reduce(const Parametrisation& parametrisation, const Reduction& reduction);
 
 }  // namespace cfw

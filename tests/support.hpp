@@ -1,0 +1,92 @@
+// Helpers shared by the tests: the paper's tables, random states, running the CLI.
+#pragma once
+
+#include <cfw/dynamics.hpp>
+#include <cfw/robot.hpp>
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace cfw::test {
+
+// Table 2 of the paper, "Original" row.
+inline constexpr std::array<double, 6> kPaperForce{367.975, 264.788, 110.219, 24.138, 13.797, 3.452};
+inline constexpr std::array<double, 6> kPaperMoment{73.119, 75.613, 14.474, 5.433, 0.111, 0.0755};
+inline constexpr double kPaperOptimizedZ = 395.23;
+
+inline std::string source_path(const std::string& relative) { return std::string(CFW_SOURCE_DIR) + "/" + relative; }
+
+inline double relative_difference(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+// A random serial arm with `n` links, some prismatic, random DH and random physical inertias.
+inline Robot random_robot(Index n, unsigned seed, bool with_prismatic) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Robot robot;
+  robot.name = "random";
+  robot.source = "<random>";
+  robot.gravity = Vector3(0.3, -0.2, -9.81);
+  for (Index i = 0; i < n; ++i) {
+    Link link;
+    link.name = "link" + std::to_string(i + 1);
+    link.joint = with_prismatic && i % 3 == 1 ? JointType::prismatic : JointType::revolute;
+    link.a = 0.5 * u(rng);
+    link.b = 0.3 * u(rng);
+    link.alpha = 3 * u(rng);
+    link.theta = u(rng);
+    link.mass = 1 + 4 * (u(rng) + 1);
+    link.com = 0.2 * Vector3(u(rng), u(rng), u(rng));
+    // A physical inertia: principal moments from a box, rotated at random.
+    const Vector3 sides(0.1 + 0.3 * (u(rng) + 1), 0.1 + 0.3 * (u(rng) + 1), 0.1 + 0.3 * (u(rng) + 1));
+    const Vector3 moments = link.mass / 12 *
+                            Vector3(sides.y() * sides.y() + sides.z() * sides.z(), sides.x() * sides.x() + sides.z() * sides.z(),
+                                    sides.x() * sides.x() + sides.y() * sides.y());
+    const Matrix3 rotation = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    link.inertia_com = rotation * moments.asDiagonal() * rotation.transpose();
+    robot.links.push_back(link);
+  }
+  return robot;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the cfw executable with `arguments` (a shell-quoted string).
+inline CommandResult run_cli(const std::string& arguments) {
+  CommandResult result;
+  const std::string command = std::string("'") + CFW_CLI + "' " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+// A fresh, empty directory under the system temporary directory.
+inline std::filesystem::path fresh_directory(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("cfw_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+  return path;
+}
+
+inline void write_file(const std::filesystem::path& path, const std::string& text) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+}  // namespace cfw::test

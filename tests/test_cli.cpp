@@ -1,0 +1,152 @@
+// The command line end to end: outputs, and each bad input's message, exit code and no output.
+#include "support.hpp"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+using namespace cfw;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRun = "run --model sevenpoint --objective rms --solver ipopt";
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+// Runs `arguments` with --output into a fresh directory and checks that it failed cleanly.
+void check_refused(const std::string& arguments, int exit_code, const std::string& message) {
+  const fs::path dir = test::fresh_directory("refused");
+  const fs::path output = dir / "result.json";
+  const test::CommandResult r = test::run_cli(arguments + " --output " + quoted(output) + " --csv " + quoted(dir / "csv"));
+  INFO(arguments << "\n" << r.output);
+  CHECK(r.exit_code == exit_code);
+  CHECK(r.output.find(message) != std::string::npos);
+  CHECK_FALSE(fs::exists(output));
+  CHECK_FALSE(fs::exists(dir / "csv" / "original.csv"));
+  CHECK_FALSE(fs::exists(dir / "csv" / "reactions.csv"));
+  fs::remove_all(dir);
+}
+
+std::string puma_with(const std::string& from, const std::string& to) {
+  std::ifstream in(test::source_path("data/robots/puma560.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("cli: the default job reproduces the paper and writes the documented JSON") {
+  const fs::path dir = test::fresh_directory("cli_run");
+  const test::CommandResult r = test::run_cli(kRun + " --output " + quoted(dir / "result.json") + " --csv " + quoted(dir / "csv"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("Table 2") != std::string::npos);
+  CHECK(r.output.find("Table 3") != std::string::npos);
+  CHECK(r.output.find("not realizable") != std::string::npos);
+  CHECK(r.output.find("nonnegative=true") != std::string::npos);
+  const auto json = read_json(dir / "result.json");
+  CHECK(json["original"]["objective"].get<double>() == doctest::Approx(476.5806).epsilon(1e-6));
+  CHECK(json["optimized"]["objective"].get<double>() < test::kPaperOptimizedZ);
+  for (int j = 0; j < 6; ++j) {
+    CHECK(json["original"]["rms"]["force"][j].get<double>() == doctest::Approx(test::kPaperForce[j]).epsilon(0.01));
+    CHECK(json["original"]["rms"]["moment"][j].get<double>() == doctest::Approx(test::kPaperMoment[j]).epsilon(0.01));
+  }
+  REQUIRE(json["optimized"]["rms"]["force"].size() == 6);
+  REQUIRE(json["optimized"]["rms"]["moment"].size() == 6);
+  const auto& links = json["optimized"]["links"];
+  REQUIRE(links.size() == 6);
+  for (const auto& link : links) {
+    CHECK(link["mass"].is_number());
+    CHECK(link["com"].size() == 3);
+    CHECK(link["inertia_com"].size() == 3);
+    CHECK(link["inertia_com"][0].size() == 3);
+    CHECK(link["point_masses"].size() == 7);
+    CHECK(link["realizable"].is_boolean());
+  }
+  CHECK(json["solver"]["status"] == "converged");
+  CHECK(json["solver"]["iterations"].get<int>() > 0);
+  CHECK(json["solver"]["evaluations"].get<int>() > 0);
+  CHECK(json["solver"]["seconds"].get<double>() > 0);
+  // Per-sample CSV: a header and 1001 rows of 1 + 6 * 10 columns.
+  std::ifstream csv(dir / "csv" / "optimized.csv");
+  std::string line, last;
+  int rows = 0;
+  for (; std::getline(csv, line); ++rows) last = line;
+  CHECK(rows == 1002);
+  CHECK(std::count(last.begin(), last.end(), ',') == 60);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: analyze writes the documented JSON") {
+  const fs::path dir = test::fresh_directory("cli_analyze");
+  const test::CommandResult r = test::run_cli("analyze --output " + quoted(dir / "a.json") + " --csv " + quoted(dir));
+  REQUIRE(r.exit_code == 0);
+  const auto json = read_json(dir / "a.json");
+  for (const char* key : {"force", "moment", "moment_constraint", "torque"}) CHECK(json["rms"][key].size() == 6);
+  CHECK(json["rms"]["moment"][4].get<double>() == doctest::Approx(0.1116).epsilon(1e-3));
+  CHECK(json["rms"]["moment_constraint"][4].get<double>() == doctest::Approx(0.096).epsilon(1e-2));
+  CHECK(fs::exists(dir / "reactions.csv"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: plugins lists every plugin with its options") {
+  const test::CommandResult r = test::run_cli("plugins");
+  REQUIRE(r.exit_code == 0);
+  for (const char* text : {"model sevenpoint", "objective rms", "solver ipopt", "solver nlopt", "option nonnegative",
+                           "option algorithm", "cfw_solver_ipopt.so"})
+    CHECK(r.output.find(text) != std::string::npos);
+}
+
+TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no output") {
+  const fs::path dir = test::fresh_directory("cli_inputs");
+  const auto robot_file = [&](const std::string& name, const std::string& text) {
+    test::write_file(dir / name, text);
+    return quoted(dir / name);
+  };
+  SUBCASE("plugins") {
+    check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
+    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/wrong_api", 3,
+                  "cfw_model_wrong_api.so: plugin API version 2, but this cfw has API version 1");
+    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/no_descriptor", 3,
+                  "cfw_model_no_descriptor.so: not a cfw plugin");
+    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/duplicate", 3, "duplicate model plugin 'twin'");
+  }
+  SUBCASE("robot files") {
+    check_refused(kRun + " --robot " + robot_file("bad.yaml", "links: [\n"), 2, "bad.yaml:2: malformed YAML");
+    check_refused(kRun + " --robot " + robot_file("mass.yaml", puma_with("mass: 15.761", "mass: 0")), 2,
+                  "mass.yaml:27: links[1].mass: must be positive, got 0");
+    check_refused(kRun + " --robot " + robot_file("tri.yaml", puma_with("zz: 8.2672", "zz: 9.2672")), 2,
+                  "tri.yaml:29: links[1].inertia: link 'link2' is not realizable: principal moments violate the "
+                  "triangle inequality");
+    check_refused(kRun + " --robot " + robot_file("nan.yaml", puma_with("b: 0.149", "b: .nan")), 2,
+                  "nan.yaml:24: links[1].b: must be finite, got '.nan'");
+    check_refused(kRun + " --robot " + quoted(dir / "missing.yaml"), 2, "missing.yaml: cannot open robot file");
+  }
+  SUBCASE("trajectory files") {
+    check_refused(kRun + " --trajectory " + robot_file("t.csv", "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n0.5,0,0,0,0,0,0\n"), 2,
+                  "t.csv:3: time must increase strictly (0.5 after 1)");
+    check_refused("analyze --trajectory " + robot_file("c.csv", "0,0,0\n"), 2, "c.csv:1: expected 7 columns");
+    check_refused("analyze --trajectory " + robot_file("n.csv", "0,0,0,0,0,0,0\n1,0,0,inf,0,0,0\n"), 2,
+                  "n.csv:2: column 4: value must be finite, got 'inf'");
+  }
+  SUBCASE("options") {
+    check_refused(kRun + " --model-opt mass_min_factor=6", 2, "linear constraint 0 (link1 total mass (eq. 23b)): lower bound 63.126 is greater than upper bound 52.605");
+    check_refused(kRun + " --model-opt nonnegativ=true", 2, "did you mean 'nonnegative'?");
+    check_refused(kRun + " --objective-opt force_weight=nan", 2, "option force_weight=nan is invalid");
+    check_refused(kRun + " --solver-opt ipopt.tool=1", 2, "ipopt.tool");
+    check_refused(kRun + " --solver-opt tol", 2, "--solver-opt: 'tol' is not of the form key=value");
+    check_refused("run --model sevenpoint --objective rms", 2, "--solver is required");
+  }
+  SUBCASE("a solver that does not converge") {
+    check_refused(kRun + " --solver-opt max_iter=2", 4, "did not converge (iteration_limit); best point found");
+  }
+  fs::remove_all(dir);
+}

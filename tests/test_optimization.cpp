@@ -1,0 +1,86 @@
+#include "support.hpp"
+
+#include <cfw/optimization.hpp>
+
+#include <doctest/doctest.h>
+
+using namespace cfw;
+
+namespace {
+
+OptimizationResult solve(const std::string& solver, const OptionAssignments& solver_options,
+                         const OptionAssignments& model_options = {}) {
+  OptimizationRequest request;
+  request.robot = default_robot();
+  request.trajectory = default_trajectory(6);
+  request.model = "sevenpoint";
+  request.objective = "rms";
+  request.solver = solver;
+  request.model_options = model_options;
+  request.solver_options = solver_options;
+  return optimize(PluginRegistry(), request);
+}
+
+// z from the optimized robot's reactions by direct Newton-Euler, with the default weights.
+double direct_z(const OptimizationResult& r) {
+  return 0.5 * (r.optimized_rms.force.sum() + r.optimized_rms.moment.sum());
+}
+
+}  // namespace
+
+TEST_CASE("optimization: the paper's problem solves below its z = 395.23 with ipopt and nlopt slsqp") {
+  const OptimizationResult ipopt = solve("ipopt", {});
+  const OptimizationResult slsqp = solve("nlopt", {{"algorithm", "slsqp"}});
+  for (const OptimizationResult* r : {&ipopt, &slsqp}) {
+    INFO(r->summary.brief());
+    REQUIRE(is_success(r->summary.status));
+    CHECK(r->optimized_objective < test::kPaperOptimizedZ);
+    CHECK(r->original_objective == doctest::Approx(476.5806).epsilon(1e-6));
+    CHECK(direct_z(*r) == doctest::Approx(r->optimized_objective).epsilon(1e-9));
+    CHECK(r->summary.constraint_violation < 1e-7);
+    // The reactions the paper cannot lower stay: the forces are mostly the supported weights.
+    CHECK(r->optimized_rms.force[0] == doctest::Approx(367.9).epsilon(1e-3));
+    CHECK(r->optimized_rms.moment[1] < 5.0);
+  }
+  CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
+  // NOTES.md 4: this optimum is not physically realizable.
+  CHECK_FALSE(ipopt.all_realizable());
+}
+
+TEST_CASE("optimization: with non-negative point masses every link is realizable and the solvers agree") {
+  const OptionAssignments nonnegative{{"nonnegative", "true"}};
+  const OptimizationResult ipopt = solve("ipopt", {}, nonnegative);
+  const OptimizationResult slsqp = solve("nlopt", {{"algorithm", "slsqp"}}, nonnegative);
+  for (const OptimizationResult* r : {&ipopt, &slsqp}) {
+    INFO(r->summary.brief());
+    REQUIRE(is_success(r->summary.status));
+    CHECK(r->all_realizable());
+    CHECK(r->summary.x.minCoeff() > -1e-9);
+    CHECK(direct_z(*r) == doctest::Approx(r->optimized_objective).epsilon(1e-9));
+    for (const LinkDesign& link : r->links) CHECK(link.realizability.pseudo_inertia_psd);
+  }
+  CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
+  CHECK(ipopt.optimized_objective > 395.23);  // realizable designs pay on the moments
+}
+
+TEST_CASE("optimization: every NLopt algorithm runs the job") {
+  const OptionAssignments nonnegative{{"nonnegative", "true"}};
+  const double reference = solve("ipopt", {}, nonnegative).optimized_objective;
+  for (const char* algorithm : {"mma", "ccsaq", "auglag", "cobyla"}) {
+    const OptimizationResult r = solve("nlopt", {{"algorithm", algorithm}}, nonnegative);
+    INFO(r.summary.brief());
+    CHECK(is_success(r.summary.status));
+    CHECK(r.summary.constraint_violation < 1e-6);
+    const double tolerance = std::string(algorithm) == "cobyla" ? 1e-3 : 1e-6;
+    CHECK(r.optimized_objective == doctest::Approx(reference).epsilon(tolerance));
+  }
+}
+
+TEST_CASE("optimization: a solver that stops early reports its status and best point") {
+  const OptimizationResult r = solve("ipopt", {{"max_iter", "2"}});
+  CHECK(r.summary.status == SolverStatus::iteration_limit);
+  CHECK(r.summary.backend_status == "Maximum_Iterations_Exceeded");
+  CHECK(r.summary.x.size() == 42);
+  CHECK(r.summary.x.allFinite());
+  CHECK(r.summary.iterations == 2);
+}

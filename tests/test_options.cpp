@@ -1,0 +1,52 @@
+#include <cfw/error.hpp>
+#include <cfw/options.hpp>
+
+#include <doctest/doctest.h>
+
+using namespace cfw;
+
+namespace {
+const std::vector<OptionSpec> kSpecs{
+    {"tol", OptionType::real, "1e-8", "tolerance", {}},
+    {"max_iter", OptionType::integer, "100", "iterations", {}},
+    {"algorithm", OptionType::choice, "slsqp", "algorithm", {"slsqp", "mma"}},
+    {"weights", OptionType::real_list, "0.5", "weights", {}},
+    {"verbose", OptionType::boolean, "false", "talk", {}},
+};
+}
+
+TEST_CASE("options: defaults, given values and typed access") {
+  const Options o = Options::parse("solver x", kSpecs, {{"tol", "1e-10"}, {"weights", "1,2,3"}});
+  CHECK(o.real("tol") == 1e-10);
+  CHECK(o.integer("max_iter") == 100);
+  CHECK(o.text("algorithm") == "slsqp");
+  CHECK(o.real_list("weights") == std::vector<double>{1, 2, 3});
+  CHECK_FALSE(o.boolean("verbose"));
+  CHECK(o.is_given("tol"));
+  CHECK_FALSE(o.is_given("max_iter"));
+}
+
+TEST_CASE("options: unknown keys and bad values are errors that help") {
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"tool", "1"}}),
+                       "solver x: unknown option 'tool' (did you mean 'tol'?); valid options: tol, max_iter, algorithm, "
+                       "weights, verbose",
+                       OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"tol", "nan"}}),
+                       "solver x: option tol=nan is invalid: expected a finite number", OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"max_iter", "1.5"}}),
+                       "solver x: option max_iter=1.5 is invalid: expected an integer", OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"algorithm", "bfgs"}}),
+                       "solver x: option algorithm=bfgs is invalid: expected one of slsqp, mma", OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"weights", "1,,2"}}),
+                       doctest::Contains("expected finite numbers separated by commas"), OptionError);
+  CHECK_THROWS_WITH_AS(parse_assignment("tol", "--solver-opt"), "--solver-opt: 'tol' is not of the form key=value",
+                       OptionError);
+}
+
+TEST_CASE("options: back-end keys pass through under the plugin's prefix") {
+  const Options o = Options::parse("solver ipopt", kSpecs, {{"ipopt.mu_init", "0.1"}, {"tol", "1"}}, "ipopt");
+  REQUIRE(o.native().size() == 1);
+  CHECK(o.native()[0] == std::pair<std::string, std::string>{"mu_init", "0.1"});
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"ipopt.mu_init", "0.1"}}),
+                       doctest::Contains("unknown option 'ipopt.mu_init'"), OptionError);
+}
