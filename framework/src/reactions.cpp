@@ -20,23 +20,16 @@ ReactionModel::ReactionModel(const Regressor& regressor, const Parametrisation& 
 }
 
 Matrix ReactionModel::mean_square_gram(Index joint, const std::vector<Index>& rows) const {
-  const Matrix& block = regressor_.block(joint);
-  const Index N = regressor_.sample_count();
-  Matrix gram = Matrix::Zero(block.cols(), block.cols());
-  for (const Index r : rows) gram.selfadjointView<Eigen::Lower>().rankUpdate(block.middleRows(r * N, N).transpose());
-  gram = gram.selfadjointView<Eigen::Lower>();
-  const auto map = map_.bottomRows(block.cols());
-  return map.transpose() * (gram / static_cast<double>(N)) * map;
+  const Index columns = kLinkParameters * (joint_count() - joint);
+  Matrix gram = Matrix::Zero(columns, columns);
+  for (const Index r : rows) gram += regressor_.row_gram(joint, r);
+  const auto map = map_.bottomRows(columns);
+  return map.transpose() * (gram / static_cast<double>(sample_count())) * map;
 }
 
 Matrix ReactionModel::affine_rows(Index joint, const std::vector<Index>& rows) const {
-  const Matrix& block = regressor_.block(joint);
-  const Index N = regressor_.sample_count();
-  const auto map = map_.bottomRows(block.cols());
-  Matrix result(static_cast<Index>(rows.size()) * N, map_.cols());
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    result.middleRows(static_cast<Index>(k) * N, N).noalias() = block.middleRows(rows[k] * N, N) * map;
-  return result;
+  const auto map = map_.bottomRows(kLinkParameters * (joint_count() - joint));
+  return regressor_.rows(joint, rows) * map;
 }
 
 }  // namespace cfw

@@ -34,21 +34,16 @@ LinkBlock link_block(const Vector3& omega, const Vector3& omega_dot, const Vecto
   return block;
 }
 
-}  // namespace
-
-Regressor::Regressor(const Robot& robot, const Trajectory& trajectory) : samples_(trajectory.sample_count()) {
-  const Index n = robot.joint_count(), N = samples_;
-  if (trajectory.joint_count() != n)
-    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
-                                 trajectory.joint_count(), robot.source, n));
-  for (const Link& link : robot.links) joint_types_.push_back(link.joint);
-  blocks_.resize(n);
-  for (Index i = 0; i < n; ++i) blocks_[i].setZero(kWrenchRows * N, kLinkParameters * (n - i));
-
-  std::vector<Matrix3> joint_rotation(n);   // orientation of F_i in the base frame
-  std::vector<Vector3> joint_origin(n);     // O_i in the base frame
+// Calls visit(sample, joint, Y) for every sample in [first, last) and every joint, with Y the
+// 6 x 10(n-i) regressor of joint i's wrench (links i..n, moved to O_i, in F_i).
+template <class Visit>
+void visit_samples(const Robot& robot, const Trajectory& trajectory, Index first, Index last, Visit&& visit) {
+  const Index n = robot.joint_count();
+  std::vector<Matrix3> joint_rotation(n);      // orientation of F_i in the base frame
+  std::vector<Vector3> joint_origin(n);        // O_i in the base frame
   Matrix base_blocks(6, kLinkParameters * n);  // each link's wrench about the base origin
-  for (Index s = 0; s < N; ++s) {
+  Matrix wrench(6, kLinkParameters * n);
+  for (Index s = first; s < last; ++s) {
     Matrix3 rotation = Matrix3::Identity();
     Vector3 origin = Vector3::Zero();
     // Body-frame velocities of the previous link, expressed in its frame F_i.
@@ -87,22 +82,67 @@ Regressor::Regressor(const Robot& robot, const Trajectory& trajectory) : samples
     for (Index i = 0; i < n; ++i) {
       // Sum of links i..n, moved to O_i and expressed in F_i.
       const Matrix3 to_joint = joint_rotation[i].transpose();
-      const auto links = base_blocks.rightCols(kLinkParameters * (n - i));
-      Eigen::Matrix<double, 6, Eigen::Dynamic> wrench(6, links.cols());
-      wrench.topRows<3>() = to_joint * links.topRows<3>();
-      wrench.bottomRows<3>() = to_joint * (links.bottomRows<3>() - detail::skew(joint_origin[i]) * links.topRows<3>());
-      for (Index r = 0; r < kWrenchRows; ++r) blocks_[i].row(r * N + s) = wrench.row(r);
+      const Index columns = kLinkParameters * (n - i);
+      const auto links = base_blocks.rightCols(columns);
+      auto joint_wrench = wrench.leftCols(columns);
+      joint_wrench.topRows<3>().noalias() = to_joint * links.topRows<3>();
+      joint_wrench.bottomRows<3>().noalias() =
+          to_joint * (links.bottomRows<3>() - detail::skew(joint_origin[i]) * links.topRows<3>());
+      visit(s, i, joint_wrench);
     }
   }
+}
+
+// Samples per chunk when accumulating Gram matrices: large enough for blocked products, small
+// enough that the buffers stay in cache.
+constexpr Index kChunk = 128;
+
+}  // namespace
+
+Regressor::Regressor(const Robot& robot, const Trajectory& trajectory)
+    : robot_(robot), trajectory_(trajectory) {
+  const Index n = robot.joint_count(), N = trajectory.sample_count();
+  if (trajectory.joint_count() != n)
+    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
+                                 trajectory.joint_count(), robot.source, n));
+  for (const Link& link : robot.links) joint_types_.push_back(link.joint);
+  grams_.resize(n);
+  std::vector<RowMatrix> chunks(n);  // row r * kChunk + s: wrench row r at the chunk's sample s
+  for (Index i = 0; i < n; ++i) {
+    const Index columns = kLinkParameters * (n - i);
+    grams_[i].assign(kWrenchRows, Matrix::Zero(columns, columns));
+    chunks[i].resize(kWrenchRows * kChunk, columns);
+  }
+  for (Index first = 0; first < N; first += kChunk) {
+    const Index count = std::min(kChunk, N - first);
+    visit_samples(robot, trajectory, first, first + count, [&](Index s, Index i, const auto& y) {
+      for (Index r = 0; r < kWrenchRows; ++r) chunks[i].row(r * kChunk + s - first) = y.row(r);
+    });
+    for (Index i = 0; i < n; ++i)
+      for (Index r = 0; r < kWrenchRows; ++r)
+        grams_[i][r].selfadjointView<Eigen::Lower>().rankUpdate(chunks[i].middleRows(r * kChunk, count).transpose());
+  }
+  for (auto& joint : grams_)
+    for (auto& gram : joint) gram = gram.selfadjointView<Eigen::Lower>();
+}
+
+RowMatrix Regressor::rows(Index joint, const std::vector<Index>& wrench_rows) const {
+  const Index N = sample_count();
+  RowMatrix result(static_cast<Index>(wrench_rows.size()) * N, kLinkParameters * (joint_count() - joint));
+  visit_samples(robot_, trajectory_, 0, N, [&](Index s, Index i, const auto& y) {
+    if (i != joint) return;
+    for (std::size_t k = 0; k < wrench_rows.size(); ++k) result.row(static_cast<Index>(k) * N + s) = y.row(wrench_rows[k]);
+  });
+  return result;
 }
 
 Wrench Regressor::wrench(Index joint, Index sample, const VectorRef& parameters) const {
   if (parameters.size() != parameter_count())
     throw Error(fmt::format("parameter vector has {} entries, expected {}", parameters.size(), parameter_count()));
-  const Matrix& block = blocks_[joint];
-  const auto phi = parameters.tail(block.cols());
-  Wrench w;
-  for (Index r = 0; r < kWrenchRows; ++r) w[r] = block.row(r * samples_ + sample).dot(phi);
+  Wrench w = Wrench::Zero();
+  visit_samples(robot_, trajectory_, sample, sample + 1, [&](Index, Index i, const auto& y) {
+    if (i == joint) w = y * parameters.tail(y.cols());
+  });
   return w;
 }
 

@@ -26,28 +26,32 @@ enum class MomentMode { full, constraint };
 enum class Quantity { force, moment };
 std::vector<Index> wrench_rows(JointType joint, Quantity quantity, MomentMode mode);
 
-// Reactions are linear in the inertial parameters: w_i(t) = Y_i(t) phi. The regressor holds, for
-// every joint i, the stacked rows of Y_i over all samples: row r*N + t is wrench row r at sample
-// t; only the columns of links i..n are stored (the others are zero).
+// Reactions are linear in the inertial parameters: w_i(t) = Y_i(t) phi, where Y_i(t) is 6 x 10n
+// and only the columns of links i..n are non-zero. The regressor keeps, per joint and wrench row,
+// the Gram matrix sum_t y_r(t) y_r(t)^T (over those columns), accumulated once; per-sample rows
+// are recomputed on request (memory stays O(parameters^2), not O(samples)).
 class Regressor {
  public:
   Regressor(const Robot& robot, const Trajectory& trajectory);
 
-  Index joint_count() const { return static_cast<Index>(blocks_.size()); }
-  Index sample_count() const { return samples_; }
+  Index joint_count() const { return static_cast<Index>(grams_.size()); }
+  Index sample_count() const { return trajectory_.sample_count(); }
   Index parameter_count() const { return joint_count() * kLinkParameters; }
   JointType joint_type(Index joint) const { return joint_types_[joint]; }
-  // First stored parameter column of joint i's block (= 10 i).
+  // Columns of joint i's blocks are parameters 10 i .. 10 n - 1 (links i..n).
   Index first_column(Index joint) const { return joint * kLinkParameters; }
-  // (6N) x 10(n-i) block, rows ordered wrench-row-major.
-  const Matrix& block(Index joint) const { return blocks_[joint]; }
+  // Sum over samples of y y^T for one wrench row of one joint: 10(n-i) x 10(n-i).
+  const Matrix& row_gram(Index joint, Index wrench_row) const { return grams_[joint][wrench_row]; }
+  // The given wrench rows at every sample: row k*N + t is wrench_rows[k] at sample t.
+  RowMatrix rows(Index joint, const std::vector<Index>& wrench_rows) const;
   // Wrench at one joint and sample for stacked parameters phi.
   Wrench wrench(Index joint, Index sample, const VectorRef& parameters) const;
 
  private:
-  Index samples_ = 0;
+  Robot robot_;
+  Trajectory trajectory_;
   std::vector<JointType> joint_types_;
-  std::vector<Matrix> blocks_;
+  std::vector<std::vector<Matrix>> grams_;  // [joint][wrench row]
 };
 
 // Per-sample reactions of one robot along a trajectory (for analysis and CSV output).

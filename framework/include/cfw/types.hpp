@@ -12,6 +12,7 @@ using Matrix = Eigen::MatrixXd;
 using Vector3 = Eigen::Vector3d;
 using Matrix3 = Eigen::Matrix3d;
 using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Each link's ten inertial parameters, in this order, about the link frame origin O_{i+1} and
 // in that frame's axes: mass, first moment m*c (3), inertia tensor entries
