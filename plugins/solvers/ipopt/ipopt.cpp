@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -122,26 +123,26 @@ class ProblemAdapter : public Ipopt::TNLP {
                           Number* /*z_U*/, IpoptIndex /*m*/, bool init_lambda,
                           Number* /*lambda*/) override {
     // Only a primal start exists; a warm start of the multipliers cannot be honoured.
-    if (init_z || init_lambda) return remember("a warm start of the multipliers was requested, but cfw has none");
+    if (init_z || init_lambda) return false;
     if (init_x) Eigen::Map<cfw::Vector>(x, n) = problem_.start();
     return true;
   }
 
   bool eval_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number& obj_value) override {
-    return guarded([&] { obj_value = problem_.objective(point(x, n)); });
+    obj_value = problem_.objective(point(x, n));
+    return true;
   }
 
   bool eval_grad_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number* grad_f) override {
-    return guarded([&] { Eigen::Map<cfw::Vector>(grad_f, n) = problem_.gradient(point(x, n)); });
+    Eigen::Map<cfw::Vector>(grad_f, n) = problem_.gradient(point(x, n));
+    return true;
   }
 
   bool eval_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, Number* g) override {
-    return guarded([&] {
-      Eigen::Map<cfw::Vector> values(g, m);
-      const auto at = point(x, n);
-      values.head(linear_rows()) = problem_.linear_matrix() * at;
-      if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.nonlinear(at);
-    });
+    Eigen::Map<cfw::Vector> values(g, m);
+    values.head(linear_rows()) = problem_.linear_matrix() * point(x, n);
+    if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.nonlinear(point(x, n));
+    return true;
   }
 
   bool eval_jac_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, IpoptIndex /*nele_jac*/,
@@ -154,12 +155,11 @@ class ProblemAdapter : public Ipopt::TNLP {
         }
       return true;
     }
-    return guarded([&] {
-      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      Eigen::Map<RowMajor> jacobian(values, m, n);
-      jacobian.topRows(linear_rows()) = problem_.linear_matrix();
-      if (nonlinear_rows() > 0) jacobian.bottomRows(nonlinear_rows()) = problem_.nonlinear_jacobian(point(x, n));
-    });
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::Map<RowMajor> jacobian(values, m, n);
+    jacobian.topRows(linear_rows()) = problem_.linear_matrix();
+    if (nonlinear_rows() > 0) jacobian.bottomRows(nonlinear_rows()) = problem_.nonlinear_jacobian(point(x, n));
+    return true;
   }
 
   bool eval_h(IpoptIndex n, const Number* x, bool /*new_x*/, Number obj_factor, IpoptIndex /*m*/,
@@ -174,13 +174,12 @@ class ProblemAdapter : public Ipopt::TNLP {
         }
       return true;
     }
-    return guarded([&] {
-      // Linear rows have no curvature: only the nonlinear multipliers enter the Hessian.
-      const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_rows(), nonlinear_rows());
-      const cfw::Matrix hessian = problem_.hessian(point(x, n), obj_factor, multipliers);
-      for (IpoptIndex r = 0, k = 0; r < n; ++r)
-        for (IpoptIndex c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
-    });
+    // Linear rows have no curvature: only the nonlinear multipliers enter the Hessian.
+    const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_rows(), nonlinear_rows());
+    const cfw::Matrix hessian = problem_.hessian(point(x, n), obj_factor, multipliers);
+    for (IpoptIndex r = 0, k = 0; r < n; ++r)
+      for (IpoptIndex c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
+    return true;
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, IpoptIndex iter, Number obj_value,
@@ -194,19 +193,16 @@ class ProblemAdapter : public Ipopt::TNLP {
 
   void finalize_solution(Ipopt::SolverReturn /*status*/, IpoptIndex n, const Number* x,
                          const Number* /*z_L*/, const Number* /*z_U*/, IpoptIndex /*m*/,
-                         const Number* /*g*/, const Number* /*lambda*/, Number obj_value,
+                         const Number* /*g*/, const Number* /*lambda*/, Number /*obj_value*/,
                          const Ipopt::IpoptData* /*ip_data*/,
                          Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     solution_ = point(x, n);
-    solution_objective_ = obj_value;
     finalized_ = true;
   }
 
   bool finalized() const { return finalized_; }
   const cfw::Vector& solution() const { return solution_; }
-  double solution_objective() const { return solution_objective_; }
   std::vector<cfw::IterationRecord>& history() { return history_; }
-  const std::string& first_error() const { return first_error_; }
 
  private:
   static Eigen::Map<const cfw::Vector> point(const Number* x, IpoptIndex n) {
@@ -220,29 +216,11 @@ class ProblemAdapter : public Ipopt::TNLP {
   double lower_side(double value) const { return std::isinf(value) ? lower_infinity_ : value; }
   double upper_side(double value) const { return std::isinf(value) ? upper_infinity_ : value; }
 
-  bool remember(const std::string& error) {
-    if (first_error_.empty()) first_error_ = error;
-    return false;
-  }
-  // An evaluation that throws becomes "cannot evaluate here" for Ipopt, which then shortens its
-  // step; the first reason is kept for the summary.
-  template <class Evaluate>
-  bool guarded(Evaluate&& evaluate) {
-    try {
-      evaluate();
-      return true;
-    } catch (const std::exception& error) {
-      return remember(std::string("evaluation failed: ") + error.what());
-    }
-  }
-
   const cfw::Problem& problem_;
   const double lower_infinity_, upper_infinity_;
   cfw::Vector solution_;
-  double solution_objective_ = 0;
   bool finalized_ = false;
   std::vector<cfw::IterationRecord> history_;
-  std::string first_error_;
 };
 
 }  // namespace
@@ -259,30 +237,51 @@ class IpoptSolver : public cfw::Solver {
              {"max_iter", OptionType::integer, "3000", "maximum number of Ipopt iterations", {}},
              {"print_level", OptionType::integer, "0",
               "Ipopt's output verbosity on stdout, 0 (silent) to 12", {}},
-             {"max_cpu_time", OptionType::real, "1e6", "CPU-time limit in seconds", {}}},
+             {"max_cpu_time", OptionType::real, "1e6", "CPU-time limit in seconds", {}},
+             {"mu_strategy", OptionType::choice, "adaptive",
+              "barrier-parameter update; with the small bound_push below, adaptive takes the fewest iterations",
+              {"adaptive", "monotone"}},
+             // The equimomental start lies on the lower mass bounds (eq. 29b). Ipopt's default push of
+             // 1e-2 into the interior creates an infeasibility that its filter then trades for large
+             // objective increases along the nearly flat directions of redundant point-mass designs,
+             // and the iterates can diverge; a small push keeps the start where it is.
+             {"bound_push", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (absolute)", {}},
+             {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {}}},
             "ipopt"};
   }
 
   // Every option is checked against Ipopt's registry here, so that a bad one fails before solving.
   explicit IpoptSolver(const cfw::Options& options) : application_(new Ipopt::IpoptApplication()) {
+    // Exceptions from evaluations (cfw::Error for set-up faults) reach solve() instead of being
+    // flattened into NonIpopt_Exception_Thrown.
+    application_->RethrowNonIpoptException(true);
     set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
     for (const auto& spec : info().options) set(spec.name, options.text(spec.name), spec.name);
-    bool option_file_given = false;
+    std::string option_file;
     for (const auto& [name, value] : options.native()) {
       const std::string key = "ipopt." + name;
       for (const auto& spec : info().options)
         if (spec.name == name && options.is_given(name))
           throw cfw::OptionError(kOwner + ": option " + name + " is given twice, as " + name + " and " + key);
       set(name, value, key);
-      if (name == "option_file_name") option_file_given = true;
+      if (name == "option_file_name") option_file = value;
       if (name == "hessian_approximation") hessian_approximation_given_ = true;
     }
     // Initialize("") skips Ipopt's implicit read of ./ipopt.opt, which would make results depend
-    // on the working directory; ipopt.option_file_name asks for a file explicitly.
-    const auto status = option_file_given ? application_->Initialize() : application_->Initialize(std::string());
+    // on the working directory; ipopt.option_file_name asks for a file explicitly, and Ipopt
+    // would silently skip one it cannot open.
+    if (!option_file.empty() && !std::ifstream(option_file))
+      throw cfw::OptionError(kOwner + ": cannot read ipopt.option_file_name=" + option_file);
+    // Until Initialize applies print_level, Ipopt's console prints everything, e.g. its complaints
+    // about an options file.
+    IpoptIndex print_level = 0;
+    application_->Options()->GetIntegerValue("print_level", print_level, "");
+    if (const auto console = application_->Jnlst()->GetJournal("console"); Ipopt::IsValid(console))
+      console->SetAllPrintLevels(static_cast<Ipopt::EJournalLevel>(print_level));
+    const auto status = application_->Initialize(option_file);
     if (status != Ipopt::Solve_Succeeded)
       throw cfw::OptionError(kOwner + ": Ipopt could not initialise (" + meaning(status).name +
-                             "); check ipopt.option_file_name and ipopt.output_file");
+                             "); check ipopt.option_file_name and ipopt.output_file (print_level=5 shows why)");
   }
 
   cfw::SolverSummary solve(const cfw::Problem& problem) override {
@@ -311,8 +310,8 @@ class IpoptSolver : public cfw::Solver {
       summary.status = outcome.status;
       summary.backend_status = outcome.name;
       summary.message = outcome.message;
-      if (!cfw::is_success(summary.status) && !adapter->first_error().empty())
-        summary.message += " First " + adapter->first_error();
+    } catch (const cfw::Error&) {
+      throw;  // a set-up fault (e.g. an objective returning the wrong size), not a numerical outcome
     } catch (const Ipopt::IpoptException& error) {
       summary.status = cfw::SolverStatus::failed;
       summary.backend_status = "IpoptException";
@@ -325,7 +324,9 @@ class IpoptSolver : public cfw::Solver {
 
     if (adapter->finalized()) {
       summary.x = adapter->solution();
-      summary.objective = adapter->solution_objective();
+      // Ipopt's own value belongs to the iterate before it is moved back into the original
+      // bounds (honor_original_bounds), and is 0 after some failures: evaluate at x instead.
+      summary.objective = problem.objective(summary.x);
     }
     summary.history = std::move(adapter->history());
     // Iteration 0 is the starting point, so the last index is the number of iterations taken.

@@ -10,6 +10,7 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -21,11 +22,14 @@ const std::string kOwner = "solver nlopt";
 
 // A point counts as feasible for keeping it as the best one (and for accepting a round-off stop).
 constexpr double kFeasibilityTolerance = 1e-8;
+// NLopt has no infeasibility test: its ftol/xtol stops also fire at points that violate the
+// constraints, so a "converged" point violating them by more than this is reported as failed.
+constexpr double kInfeasibleViolation = 1e-6;
 
 struct AlgorithmChoice {
   const char* name;
   nlopt::algorithm algorithm;
-  bool equalities;  // whether NLopt accepts equality constraints for it
+  bool equalities;  // whether NLopt accepts equality constraints for it as the main algorithm
 };
 
 const std::vector<AlgorithmChoice>& algorithms() {
@@ -39,8 +43,8 @@ const std::vector<AlgorithmChoice>& algorithms() {
 
 // AUGLAG folds the constraints into its penalty, so its subsidiary optimizer only sees bounds.
 const std::vector<AlgorithmChoice>& local_algorithms() {
-  static const std::vector<AlgorithmChoice> table = {{"lbfgs", nlopt::LD_LBFGS, false},
-                                                     {"slsqp", nlopt::LD_SLSQP, true},
+  static const std::vector<AlgorithmChoice> table = {{"slsqp", nlopt::LD_SLSQP, true},
+                                                     {"lbfgs", nlopt::LD_LBFGS, false},
                                                      {"mma", nlopt::LD_MMA, false},
                                                      {"ccsaq", nlopt::LD_CCSAQ, false},
                                                      {"cobyla", nlopt::LN_COBYLA, true}};
@@ -99,13 +103,14 @@ const char* result_message(nlopt::result result) {
 struct Run {
   explicit Run(const cfw::Problem& problem) : problem(problem) {}
   const cfw::Problem& problem;
-  nlopt::opt* optimizer = nullptr;  // to stop NLopt when an evaluation throws
+  nlopt::opt* optimizer = nullptr;  // to stop NLopt when an evaluation throws or gives NaN
   long evaluations = 0;
   bool has_best = false;
   double best_objective = 0, best_violation = 0;
   cfw::Vector best_x;
   std::vector<cfw::IterationRecord> history;
-  std::string error;
+  std::exception_ptr error;  // first exception of an evaluation, dealt with after NLopt returns
+  bool invalid_number = false;  // a NaN value or derivative stopped the run
 
   // Feasible beats infeasible; among feasible points the lower objective, among infeasible ones
   // the smaller violation. Only improvements enter the history.
@@ -124,9 +129,19 @@ struct Run {
     history.push_back({evaluations, objective, violation});
   }
 
-  void fail(const std::exception& exception) {
-    if (error.empty()) error = std::string("evaluation failed: ") + exception.what();
+  // NLopt is C underneath: nothing may unwind through it, so stop it and rethrow later.
+  void stop_on_exception() {
+    if (!error) error = std::current_exception();
     optimizer->force_stop();
+  }
+
+  // NLopt's algorithms carry on with NaN (SLSQP until maxeval), so a NaN ends the run here.
+  bool stop_on_nan(bool has_nan) {
+    if (has_nan) {
+      invalid_number = true;
+      optimizer->force_stop();
+    }
+    return has_nan;
   }
 };
 
@@ -135,12 +150,13 @@ double objective_callback(unsigned n, const double* x, double* gradient, void* d
   try {
     const Eigen::Map<const cfw::Vector> point(x, n);
     const double value = run.problem.objective(point);
-    if (gradient != nullptr) Eigen::Map<cfw::Vector>(gradient, n) = run.problem.gradient(point);
+    Eigen::Map<cfw::Vector> derivative(gradient, gradient != nullptr ? n : 0);
+    if (gradient != nullptr) derivative = run.problem.gradient(point);
     ++run.evaluations;
-    run.consider(point, value);
+    if (!run.stop_on_nan(std::isnan(value) || derivative.hasNaN())) run.consider(point, value);
     return value;
-  } catch (const std::exception& exception) {
-    run.fail(exception);
+  } catch (...) {
+    run.stop_on_exception();
     return HUGE_VAL;
   }
 }
@@ -160,7 +176,7 @@ struct RowBlock {
 
   void add(bool nonlinear, cfw::Index index, double sign, double bound, double tolerance) {
     rows.push_back({nonlinear, index, sign, bound});
-    // Scaled so that large right-hand sides are not held to an absolute 1e-10.
+    // Relative to the bound, so that large right-hand sides are not held to an absolute tolerance.
     tolerances.push_back(tolerance * std::max(1.0, std::abs(bound)));
     any_nonlinear = any_nonlinear || nonlinear;
   }
@@ -188,9 +204,17 @@ void constraint_callback(unsigned m, double* result, unsigned n, const double* x
       else
         jacobian.row(k) = row.sign * problem.linear_matrix().row(row.index);
     }
-  } catch (const std::exception& exception) {
-    block.run->fail(exception);
+    block.run->stop_on_nan(Eigen::Map<const cfw::Vector>(result, m).hasNaN() || jacobian.hasNaN());
+  } catch (...) {
+    block.run->stop_on_exception();
   }
+}
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
 }
 
 bool parse_number(const std::string& text, double& value) {
@@ -213,18 +237,21 @@ class NloptSolver : public cfw::Solver {
               "slsqp (LD_SLSQP), mma (LD_MMA), ccsaq (LD_CCSAQ), cobyla (LN_COBYLA, derivative-free) "
               "or auglag (AUGLAG around local_algorithm); mma and ccsaq take no equality constraints",
               names(algorithms())},
-             {"local_algorithm", OptionType::choice, "lbfgs",
-              "subsidiary optimizer of algorithm=auglag: lbfgs (LD_LBFGS), slsqp, mma, ccsaq or cobyla",
+             {"local_algorithm", OptionType::choice, "slsqp",
+              "subsidiary optimizer of algorithm=auglag: slsqp, lbfgs (LD_LBFGS; its line search tends to "
+              "end in NLOPT_FAILURE at tight ftol_rel), mma, ccsaq or cobyla",
               names(local_algorithms())},
              {"ftol_rel", OptionType::real, "1e-12", "stop when the objective changes by less than this, "
-              "relative to its value (0 = off)", {}},
-             {"ftol_abs", OptionType::real, "0", "stop when the objective changes by less than this (0 = off)", {}},
-             {"xtol_rel", OptionType::real, "0", "stop when every variable changes by less than this, "
+              "relative to its value (0 = off; not applied to cobyla unless given)", {}},
+             {"ftol_abs", OptionType::real, "0", "stop when the objective changes by less than this "
+              "(0 = off; not applied to cobyla unless given)", {}},
+             {"xtol_rel", OptionType::real, "1e-10", "stop when every variable changes by less than this, "
               "relative to its value (0 = off)", {}},
              {"maxeval", OptionType::integer, "100000", "maximum number of objective evaluations (0 = no limit)", {}},
              {"maxtime", OptionType::real, "0", "time limit in seconds (0 = none)", {}},
-             {"constraint_tol", OptionType::real, "1e-10",
-              "feasibility tolerance of each constraint row, scaled by max(1, |bound|)", {}}},
+             {"constraint_tol", OptionType::real, "1e-8",
+              "feasibility tolerance of each constraint row, scaled by max(1, |bound|); mma and ccsaq "
+              "struggle to reach points they count as feasible when it is much smaller", {}}},
             "nlopt"};
   }
 
@@ -235,7 +262,8 @@ class NloptSolver : public cfw::Solver {
         ftol_abs_(non_negative(options, "ftol_abs")),
         xtol_rel_(non_negative(options, "xtol_rel")),
         maxtime_(non_negative(options, "maxtime")),
-        constraint_tol_(non_negative(options, "constraint_tol")) {
+        constraint_tol_(non_negative(options, "constraint_tol")),
+        ftol_given_(options.is_given("ftol_rel") || options.is_given("ftol_abs")) {
     const long maxeval = options.integer("maxeval");
     if (maxeval < 0 || maxeval > std::numeric_limits<int>::max())
       throw cfw::OptionError(kOwner + ": option maxeval=" + std::to_string(maxeval) +
@@ -275,9 +303,7 @@ class NloptSolver : public cfw::Solver {
       run.optimizer = &optimizer;
       configure(optimizer, problem, run, inequalities, equalities);
 
-      // NLopt rejects a start outside the bounds as an invalid argument.
-      const cfw::Vector start = problem.start().cwiseMax(problem.lower()).cwiseMin(problem.upper());
-      std::vector<double> x(start.data(), start.data() + n);
+      std::vector<double> x(problem.start().data(), problem.start().data() + n);  // within bounds: Problem projects it
       double objective = 0;
       try {
         const nlopt::result result = optimizer.optimize(x, objective);
@@ -286,20 +312,53 @@ class NloptSolver : public cfw::Solver {
         summary.message = result_message(result);
         summary.x = Eigen::Map<const cfw::Vector>(x.data(), n);
         summary.objective = objective;
+        const double violation = problem.constraint_violation(summary.x);
+        const bool best_feasible = run.has_best && run.best_violation <= kFeasibilityTolerance;
+        if (best_feasible && violation > kFeasibilityTolerance) {
+          // NLopt 2.7 may return its last point rather than its best (stevengj/nlopt#57); CCSA's
+          // last points often lie just outside active constraints.
+          keep_best(summary, run);
+          summary.message += " NLopt's own point (objective " + format_number(objective) + ", violation " +
+                             format_number(violation) + ") is replaced by the best feasible point evaluated.";
+        } else if (summary.status == cfw::SolverStatus::converged && violation > kInfeasibleViolation) {
+          summary.status = cfw::SolverStatus::failed;
+          summary.message += " But the point violates the constraints by " + format_number(violation) +
+                             ": the algorithm stalled or the problem is infeasible.";
+        }
       } catch (const nlopt::roundoff_limited&) {
         summary.backend_status = "NLOPT_ROUNDOFF_LIMITED";
         keep_best(summary, run);
-        if (run.has_best && run.best_violation <= kFeasibilityTolerance) {
+        const bool feasible = run.has_best && run.best_violation <= kFeasibilityTolerance;
+        const bool moved = run.has_best && run.best_x != problem.start();
+        if (feasible && moved) {
           summary.status = cfw::SolverStatus::acceptable;
           summary.message = "Stopped by round-off at a feasible point; NLopt notes the result is usually "
                             "still useful.";
         } else {
           summary.status = cfw::SolverStatus::numerical_failure;
-          summary.message = "Stopped by round-off before reaching a feasible point.";
+          summary.message = feasible ? "Stopped by round-off without leaving the starting point."
+                                     : "Stopped by round-off before reaching a feasible point.";
         }
       }
     } catch (const nlopt::forced_stop&) {
-      fail(summary, run, "NLOPT_FORCED_STOP", run.error.empty() ? "NLopt was forced to stop." : run.error);
+      if (run.error) {
+        try {
+          std::rethrow_exception(run.error);
+        } catch (const cfw::Error&) {
+          throw;  // a set-up fault (e.g. an objective returning the wrong size), not a numerical outcome
+        } catch (const std::exception& error) {
+          fail(summary, run, "NLOPT_FORCED_STOP", std::string("An evaluation failed: ") + error.what());
+        } catch (...) {
+          fail(summary, run, "NLOPT_FORCED_STOP", "An evaluation threw an unknown exception.");
+        }
+      } else if (run.invalid_number) {
+        fail(summary, run, "NLOPT_FORCED_STOP", "Stopped at a NaN in the objective, the constraints or their derivatives.");
+        summary.status = cfw::SolverStatus::numerical_failure;
+      } else {
+        fail(summary, run, "NLOPT_FORCED_STOP", "NLopt was forced to stop.");
+      }
+    } catch (const cfw::Error&) {
+      throw;
     } catch (const std::invalid_argument& error) {
       fail(summary, run, "NLOPT_INVALID_ARGS", std::string("NLopt rejected its arguments: ") + error.what());
     } catch (const std::bad_alloc&) {
@@ -324,7 +383,7 @@ class NloptSolver : public cfw::Solver {
   // Each finite side of a row becomes an inequality; a row with equal sides one equality.
   void split_rows(const cfw::Problem& problem, RowBlock& inequalities, RowBlock& equalities) const {
     const auto add = [&](bool nonlinear, cfw::Index index, double lower, double upper) {
-      if (lower == upper) {
+      if (lower == upper && std::isfinite(lower)) {
         equalities.add(nonlinear, index, 1.0, lower, constraint_tol_);
         return;
       }
@@ -338,8 +397,11 @@ class NloptSolver : public cfw::Solver {
   }
 
   void stopping(nlopt::opt& optimizer) const {
-    optimizer.set_ftol_rel(ftol_rel_);
-    optimizer.set_ftol_abs(ftol_abs_);
+    // COBYLA often evaluates the same objective value twice in a row, which passes any ftol test
+    // far from the optimum; its own trust radius (xtol_rel) is the reliable stop.
+    const bool use_ftol = ftol_given_ || optimizer.get_algorithm() != nlopt::LN_COBYLA;
+    optimizer.set_ftol_rel(use_ftol ? ftol_rel_ : 0.0);
+    optimizer.set_ftol_abs(use_ftol ? ftol_abs_ : 0.0);
     optimizer.set_xtol_rel(xtol_rel_);
     optimizer.set_maxeval(maxeval_);
     optimizer.set_maxtime(maxtime_);
@@ -381,6 +443,7 @@ class NloptSolver : public cfw::Solver {
   const AlgorithmChoice& algorithm_;
   const AlgorithmChoice& local_algorithm_;
   double ftol_rel_, ftol_abs_, xtol_rel_, maxtime_, constraint_tol_;
+  bool ftol_given_;
   int maxeval_ = 0;
   std::vector<std::pair<std::string, double>> native_;
 };
