@@ -3,6 +3,8 @@
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
@@ -81,11 +83,17 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
     out += fmt::format("  {:<8} {}\n", robot.links[i].name, result.links[i].realizability.describe());
     if (!result.links[i].realizability.realizable()) unrealizable.push_back(robot.links[i].name);
   }
-  if (!unrealizable.empty())
-    out += fmt::format(
-        "warning: this optimum is not physically realizable ({}): no rigid body has these mass properties. "
-        "--model-opt nonnegative=true restricts the design to non-negative point masses, which is always realizable.\n",
-        fmt::join(unrealizable, ", "));
+  if (!unrealizable.empty()) {
+    out += fmt::format("warning: this optimum is not physically realizable ({}): no rigid body has these mass "
+                       "properties.",
+                       fmt::join(unrealizable, ", "));
+    const bool nonnegative_given = std::any_of(request.model_options.begin(), request.model_options.end(),
+                                               [](const auto& option) { return option.first == "nonnegative"; });
+    if (request.model == "sevenpoint" && !nonnegative_given)
+      out += " --model-opt nonnegative=true restricts the design to non-negative point masses, which is always "
+             "realizable.";
+    out += "\n";
+  }
   return out;
 }
 

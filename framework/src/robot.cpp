@@ -69,9 +69,10 @@ Realizability check_realizability(const Eigen::Ref<const Parameters10>& p) {
   const Eigen::SelfAdjointEigenSolver<Matrix3> eigen(props.inertia_com, Eigen::EigenvaluesOnly);
   r.principal_moments = eigen.eigenvalues();
   const Vector3& e = r.principal_moments;
-  const double scale = e.cwiseAbs().maxCoeff();
-  const double tolerance = 1e-12 * scale;
-  r.inertia_positive_definite = r.positive_mass && e.minCoeff() > 0;
+  // Round-off allowance: point masses on a line (a thin rod's idealisation, where non-negative
+  // point-mass optima often end) have a zero principal moment that evaluates to about -1e-16.
+  const double tolerance = kRealizabilityTolerance * e.cwiseAbs().maxCoeff();
+  r.inertia_positive_definite = r.positive_mass && e.minCoeff() > -tolerance;
   r.triangle_inequality = e[0] <= e[1] + e[2] + tolerance && e[1] <= e[0] + e[2] + tolerance &&
                           e[2] <= e[0] + e[1] + tolerance;
   // Pseudo-inertia [Sigma h; h^T m] with Sigma = tr(I)/2 * 1 - I: the second moments of the mass.
@@ -82,7 +83,7 @@ Realizability check_realizability(const Eigen::Ref<const Parameters10>& p) {
   pseudo.bottomLeftCorner<1, 3>() = p.segment<3>(1).transpose();
   pseudo(3, 3) = p[0];
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> pseudo_eigen(pseudo, Eigen::EigenvaluesOnly);
-  r.pseudo_inertia_psd = pseudo_eigen.eigenvalues().minCoeff() >= -1e-12 * pseudo.cwiseAbs().maxCoeff();
+  r.pseudo_inertia_psd = pseudo_eigen.eigenvalues().minCoeff() >= -kRealizabilityTolerance * pseudo.cwiseAbs().maxCoeff();
   return r;
 }
 

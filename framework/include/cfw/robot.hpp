@@ -46,10 +46,12 @@ MassProperties mass_properties(const Eigen::Ref<const Eigen::Matrix<double, 10, 
 // Inertia tensor about O_{i+1} from the parameter vector.
 Matrix3 inertia_about_origin(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
 
-// Physical realizability of one link's inertial parameters.
+// Physical realizability of one link's inertial parameters. Eigenvalue tests allow round-off of
+// kRealizabilityTolerance times the largest eigenvalue.
+inline constexpr double kRealizabilityTolerance = 1e-9;
 struct Realizability {
   bool positive_mass = false;
-  bool inertia_positive_definite = false;  // inertia about the COM
+  bool inertia_positive_definite = false;  // inertia about the COM (a zero moment within round-off passes)
   bool triangle_inequality = false;        // principal moments: each <= sum of the other two
   bool pseudo_inertia_psd = false;         // 4x4 pseudo-inertia about O_{i+1}
   Vector3 principal_moments = Vector3::Zero();

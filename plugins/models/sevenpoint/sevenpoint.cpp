@@ -85,6 +85,9 @@ class SevenPointModel final : public cfw::Model {
                                           "mass, COM and inertia (relative residual {:.3g})",
                                           link.name, residual / parameters.norm()));
       p.start.segment(i * kPoints, kPoints) = masses;
+      // With non-negative masses the total-mass limit bounds each one too; saying so explicitly
+      // changes nothing but gives bound-based algorithms (MMA, CCSAQ) a finite box.
+      if (nonnegative_) p.upper.segment(i * kPoints, kPoints).setConstant(mass_max_factor_ * link.mass);
       p.linear.matrix.block(i, i * kPoints, 1, kPoints).setOnes();
       p.linear.lower[i] = mass_min_factor_ * link.mass;
       p.linear.upper[i] = mass_max_factor_ * link.mass;
