@@ -123,3 +123,21 @@ TEST_CASE("reactions: insensitive directions change no reaction, and pinning the
   bounded.lower.setZero();
   CHECK_FALSE(pin_insensitive_directions(bounded, reactions).has_value());
 }
+
+TEST_CASE("problem: parametrisations with impossible bounds are refused by name") {
+  Parametrisation p = PluginRegistry().create_model("sevenpoint", {})->parametrise(default_robot());
+  CHECK_NOTHROW(validate(p));
+  Parametrisation swapped = p;
+  std::swap(swapped.linear.lower[2], swapped.linear.upper[2]);
+  CHECK_THROWS_WITH_AS(validate(swapped),
+                       "linear constraint 2 (link3 total mass (eq. 23b)): lower bound 43.835 is greater than upper "
+                       "bound 8.767",
+                       InputError);
+  Parametrisation infinite = p;
+  infinite.lower[0] = std::numeric_limits<double>::infinity();
+  infinite.upper[0] = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH_AS(validate(infinite), "variable 0 (link1.m1): bounds [inf, inf] admit no value", InputError);
+  Parametrisation nan = p;
+  nan.linear.upper[1] = std::nan("");
+  CHECK_THROWS_AS(validate(nan), InputError);
+}

@@ -133,6 +133,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
        {{"objective", result.optimized_objective}, {"rms", rms_json(result.optimized_rms, mode)}, {"links", links}}},
       {"solver",
        {{"name", request.solver},
+        {"description", s.solver},
         {"options", options_json(request.solver_options)},
         {"status", to_string(s.status)},
         {"backend_status", s.backend_status},
@@ -206,7 +207,7 @@ std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vec
       out += "\n";
     }
     if (!info.native_option_prefix.empty())
-      out += fmt::format("  option {}.<name>: passed to the back-end, checked against its own options\n",
+      out += fmt::format("  option {}.<name>: passed through to the back-end\n",
                          info.native_option_prefix);
   }
   return out;

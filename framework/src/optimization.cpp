@@ -59,7 +59,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.summary = solver->solve(problem);
   result.summary.seconds = seconds_since(solve_start);
   result.summary.evaluations = problem.counts();
-  result.summary.solver = request.solver;
+  if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm
   if (result.summary.x.size() != problem.variable_count()) {
     result.summary.status = SolverStatus::failed;
     result.summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",

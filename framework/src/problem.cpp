@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 namespace cfw {
 
 namespace {
@@ -11,12 +13,15 @@ void require_not_nan(const Vector& v, const char* what) {
     if (std::isnan(v[i])) throw InputError(fmt::format("{}[{}] is NaN", what, i));
 }
 void require_ordered(const Vector& lower, const Vector& upper, const std::vector<std::string>& names, const char* what) {
-  for (Index i = 0; i < lower.size(); ++i)
-    if (lower[i] > upper[i]) {
-      const std::string name = i < static_cast<Index>(names.size()) ? " (" + names[i] + ")" : "";
+  for (Index i = 0; i < lower.size(); ++i) {
+    const std::string name = i < static_cast<Index>(names.size()) ? " (" + names[i] + ")" : "";
+    if (lower[i] > upper[i])
       throw InputError(fmt::format("{} {}{}: lower bound {:.10g} is greater than upper bound {:.10g}", what, i, name,
                                    lower[i], upper[i]));
-    }
+    // Both sides at the same infinity: no point satisfies it.
+    if (lower[i] == std::numeric_limits<double>::infinity() || upper[i] == -std::numeric_limits<double>::infinity())
+      throw InputError(fmt::format("{} {}{}: bounds [{}, {}] admit no value", what, i, name, lower[i], upper[i]));
+  }
 }
 double violation(const Vector& value, const Vector& lower, const Vector& upper) {
   if (value.size() == 0) return 0;
