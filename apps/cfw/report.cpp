@@ -76,7 +76,8 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
                        i + 1, p.mass, p.com.x(), p.com.y(), p.com.z(), I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(1, 2),
                        I(0, 2));
   }
-  out += "\nSolver\n" + result.summary.full();
+  out += fmt::format("\nSet-up (regressor, model, objective): {:.4f} s\n", result.setup_seconds);
+  out += "Solver\n" + result.summary.full();
   out += "\nRealizability of the optimized links\n";
   std::vector<std::string> unrealizable;
   for (Index i = 0; i < robot.joint_count(); ++i) {

@@ -62,12 +62,7 @@ Robot parse_robot(const std::string& text, const std::string& source_name) {
   Robot robot;
   robot.source = source_name;
   robot.name = root["name"] ? yaml::text(c, root["name"], "name") : source_name;
-  double angle_scale = std::numbers::pi / 180;
-  if (const YAML::Node unit = root["angle_unit"]) {
-    const std::string name = yaml::text(c, unit, "angle_unit");
-    if (name == "rad") angle_scale = 1;
-    else if (name != "deg") c.fail(unit, "angle_unit", fmt::format("expected deg or rad, got '{}'", name));
-  }
+  const double angle_scale = yaml::angle_scale(c, root);
   if (const YAML::Node gravity = root["gravity"]) robot.gravity = yaml::vector3(c, gravity, "gravity");
 
   const YAML::Node links = yaml::required(c, root, "", "links");

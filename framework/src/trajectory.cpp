@@ -89,12 +89,7 @@ Trajectory load_yaml_trajectory(const std::string& path, Index joints) {
   yaml::check_keys(c, root, "", {"type", "angle_unit", "samples", "period", "start", "end", "joints"});
   const std::string type = yaml::text(c, yaml::required(c, root, "", "type"), "type");
   if (type != "cycloidal") c.fail(root["type"], "type", fmt::format("expected cycloidal, got '{}'", type));
-  double scale = std::numbers::pi / 180;
-  if (const YAML::Node unit = root["angle_unit"]) {
-    const std::string name = yaml::text(c, unit, "angle_unit");
-    if (name == "rad") scale = 1;
-    else if (name != "deg") c.fail(unit, "angle_unit", fmt::format("expected deg or rad, got '{}'", name));
-  }
+  const double scale = yaml::angle_scale(c, root);
   Index samples = 1001;
   if (const YAML::Node node = root["samples"]) {
     samples = yaml::integer(c, node, "samples");

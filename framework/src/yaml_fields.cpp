@@ -1,5 +1,7 @@
 #include "yaml_fields.hpp"
 
+#include <numbers>
+
 namespace cfw::yaml {
 
 YAML::Node load(const std::string& text, const std::string& file) {
@@ -66,6 +68,15 @@ std::string text(const Context& c, const YAML::Node& node, const std::string& fi
 Vector3 vector3(const Context& c, const YAML::Node& node, const std::string& field) {
   if (!node.IsSequence() || node.size() != 3) c.fail(node, field, "expected a list of three numbers");
   return {real(c, node[0], field + "[0]"), real(c, node[1], field + "[1]"), real(c, node[2], field + "[2]")};
+}
+
+double angle_scale(const Context& c, const YAML::Node& map) {
+  const YAML::Node unit = map["angle_unit"];
+  if (!unit) return std::numbers::pi / 180;
+  const std::string name = text(c, unit, "angle_unit");
+  if (name == "deg") return std::numbers::pi / 180;
+  if (name != "rad") c.fail(unit, "angle_unit", fmt::format("expected deg or rad, got '{}'", name));
+  return 1;
 }
 
 double real_or(const Context& c, const YAML::Node& map, const std::string& parent, const char* key, double fallback) {

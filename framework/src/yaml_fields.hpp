@@ -32,6 +32,8 @@ double real(const Context& c, const YAML::Node& node, const std::string& field);
 long integer(const Context& c, const YAML::Node& node, const std::string& field);
 std::string text(const Context& c, const YAML::Node& node, const std::string& field);
 Vector3 vector3(const Context& c, const YAML::Node& node, const std::string& field);
+// The optional `angle_unit` field of a mapping: radians per unit (deg, the default, or rad).
+double angle_scale(const Context& c, const YAML::Node& map);
 // A value that may be absent: `fallback` then.
 double real_or(const Context& c, const YAML::Node& map, const std::string& parent, const char* key, double fallback);
 

@@ -38,9 +38,8 @@ class Regressor {
   Index sample_count() const { return trajectory_.sample_count(); }
   Index parameter_count() const { return joint_count() * kLinkParameters; }
   JointType joint_type(Index joint) const { return joint_types_[joint]; }
-  // Columns of joint i's blocks are parameters 10 i .. 10 n - 1 (links i..n).
-  Index first_column(Index joint) const { return joint * kLinkParameters; }
-  // Sum over samples of y y^T for one wrench row of one joint: 10(n-i) x 10(n-i).
+  // Sum over samples of y y^T for one wrench row of one joint: 10(n-i) x 10(n-i), over the
+  // parameters of links i..n (parameters 10 i .. 10 n - 1).
   const Matrix& row_gram(Index joint, Index wrench_row) const { return grams_[joint][wrench_row]; }
   // The given wrench rows at every sample: row k*N + t is wrench_rows[k] at sample t.
   RowMatrix rows(Index joint, const std::vector<Index>& wrench_rows) const;
