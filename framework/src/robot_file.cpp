@@ -4,7 +4,6 @@
 #include <cfw/io.hpp>
 #include <cfw/robot.hpp>
 
-#include <numbers>
 
 namespace cfw {
 
