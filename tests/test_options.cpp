@@ -39,6 +39,8 @@ TEST_CASE("options: unknown keys and bad values are errors that help") {
                        "solver x: option algorithm=bfgs is invalid: expected one of slsqp, mma", OptionError);
   CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"weights", "1,,2"}}),
                        doctest::Contains("expected finite numbers separated by commas"), OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"tol", "1"}, {"tol", "2"}}),
+                       "solver x: option tol is given more than once", OptionError);
   CHECK_THROWS_WITH_AS(parse_assignment("tol", "--solver-opt"), "--solver-opt: 'tol' is not of the form key=value",
                        OptionError);
 }

@@ -111,6 +111,8 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
           names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
           native_prefix.empty() ? "" : fmt::format(", and {}.<name> for the back-end's own", native_prefix)));
     }
+    if (options.given_[key])
+      throw OptionError(fmt::format("{}: option {} is given more than once", owner, key));
     if (const std::string reason = invalid_reason(*spec, value); !reason.empty())
       throw OptionError(fmt::format("{}: option {}={} is invalid: {}", owner, key, value, reason));
     options.values_[key] = value;
