@@ -44,8 +44,9 @@ namespace cfw {
 // bounds and its linear constraints ignore the insensitive directions, those directions are
 // free and flat: solvers would drift along them (Ipopt's regularised Newton steps blow up).
 // Pinning them at the start point changes no objective value and makes the optimum unique.
+// The reduced variables are scaled to balance the reactions' sensitivity to each of them.
 struct Reduction {
-  Matrix basis;   // variables x reduced variables, orthonormal columns
+  Matrix basis;   // variables x reduced variables: spans the sensitive directions, scaled (see .cpp)
   Vector origin;  // the model's start point
   Vector expand(const VectorRef& z) const { return origin + basis * z; }
 };
