@@ -87,6 +87,16 @@ TEST_CASE("optimization: every NLopt algorithm runs the job") {
   }
 }
 
+TEST_CASE("optimization: on the paper's signed problem the scaled reduction lets COBYLA and AUGLAG agree") {
+  const double reference = solve("ipopt", {}).optimized_objective;
+  for (const char* algorithm : {"auglag", "cobyla"}) {
+    const OptimizationResult r = solve("nlopt", {{"algorithm", algorithm}});
+    INFO(r.summary.brief());
+    REQUIRE(is_success(r.summary.status));
+    CHECK(r.optimized_objective == doctest::Approx(reference).epsilon(1e-7));
+  }
+}
+
 TEST_CASE("optimization: a solver that stops early reports its status and best point") {
   const OptimizationResult r = solve("ipopt", {{"max_iter", "2"}});
   CHECK(r.summary.status == SolverStatus::iteration_limit);
