@@ -97,9 +97,7 @@ double rows_norm(const Wrench& w, const std::vector<Index>& rows) {
 
 ReactionHistory reaction_history(const Robot& robot, const Trajectory& trajectory) {
   const Index N = trajectory.sample_count(), n = robot.joint_count();
-  if (trajectory.joint_count() != n)
-    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
-                                 trajectory.joint_count(), robot.source, n));
+  require_same_joints(trajectory, robot.source, robot.joint_count());
   ReactionHistory h;
   h.wrench.resize(N);
   for (Matrix* m : {&h.force, &h.force_constraint, &h.moment, &h.moment_constraint, &h.effort}) m->resize(N, n);

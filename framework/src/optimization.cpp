@@ -30,9 +30,7 @@ MomentMode moment_mode_option(const OptionAssignments& objective_options) {
 
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request) {
   const Robot& robot = request.robot;
-  if (request.trajectory.joint_count() != robot.joint_count())
-    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", request.trajectory.source,
-                                 request.trajectory.joint_count(), robot.source, robot.joint_count()));
+  require_same_joints(request.trajectory, robot.source, robot.joint_count());
   // Load every plugin (and validate every option) before any computation.
   const auto model = registry.create_model(request.model, request.model_options);
   const auto objective = registry.create_objective(request.objective, request.objective_options);

@@ -23,6 +23,10 @@ void require_ordered(const Vector& lower, const Vector& upper, const std::vector
       throw InputError(fmt::format("{} {}{}: bounds [{}, {}] admit no value", what, i, name, lower[i], upper[i]));
   }
 }
+// A plugin's result of the wrong size is the plugin's fault: PluginError.
+void check_size(const char* what, Index got, Index expected) {
+  if (got != expected) throw PluginError(fmt::format("{} has size {}, expected {}", what, got, expected));
+}
 double violation(const Vector& value, const Vector& lower, const Vector& upper) {
   if (value.size() == 0) return 0;
   return std::max({0.0, (lower - value).maxCoeff(), (value - upper).maxCoeff()});
@@ -31,16 +35,13 @@ double violation(const Vector& value, const Vector& lower, const Vector& upper) 
 
 void validate(const Parametrisation& p) {
   const Index nx = p.variable_count();
-  const auto check = [](const char* what, Index got, Index expected) {
-    if (got != expected) throw PluginError(fmt::format("{} has size {}, expected {}", what, got, expected));
-  };
-  check("model lower bounds", p.lower.size(), nx);
-  check("model upper bounds", p.upper.size(), nx);
-  check("model start point", p.start.size(), nx);
-  check("model parameter offset", p.offset.size(), p.map.rows());
-  check("model linear constraint columns", p.linear.matrix.cols(), nx);
-  check("model linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
-  check("model linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
+  check_size("model lower bounds", p.lower.size(), nx);
+  check_size("model upper bounds", p.upper.size(), nx);
+  check_size("model start point", p.start.size(), nx);
+  check_size("model parameter offset", p.offset.size(), p.map.rows());
+  check_size("model linear constraint columns", p.linear.matrix.cols(), nx);
+  check_size("model linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
+  check_size("model linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
   require_not_nan(p.lower, "variable lower bound");
   require_not_nan(p.upper, "variable upper bound");
   require_ordered(p.lower, p.upper, p.variable_names, "variable");
@@ -89,10 +90,6 @@ Problem::Problem(const Parametrisation& p, const Objective& objective) : objecti
     start_.tail(na) = aux;
   }
   if (!start_.allFinite()) throw PluginError("objective auxiliary start has a non-finite entry");
-}
-
-void Problem::check_size(const char* what, Index got, Index expected) const {
-  if (got != expected) throw PluginError(fmt::format("{} has size {}, expected {}", what, got, expected));
 }
 
 double Problem::objective(const VectorRef& x) const {

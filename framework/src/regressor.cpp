@@ -102,9 +102,7 @@ constexpr Index kChunk = 128;
 Regressor::Regressor(const Robot& robot, const Trajectory& trajectory)
     : robot_(robot), trajectory_(trajectory) {
   const Index n = robot.joint_count(), N = trajectory.sample_count();
-  if (trajectory.joint_count() != n)
-    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
-                                 trajectory.joint_count(), robot.source, n));
+  require_same_joints(trajectory, robot.source, robot.joint_count());
   for (const Link& link : robot.links) joint_types_.push_back(link.joint);
   grams_.resize(n);
   std::vector<RowMatrix> chunks(n);  // row r * kChunk + s: wrench row r at the chunk's sample s

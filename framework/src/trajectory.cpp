@@ -12,6 +12,12 @@
 
 namespace cfw {
 
+void require_same_joints(const Trajectory& trajectory, const std::string& robot_source, Index robot_joints) {
+  if (trajectory.joint_count() != robot_joints)
+    throw InputError(fmt::format("trajectory {} has {} joints but robot {} has {}", trajectory.source,
+                                 trajectory.joint_count(), robot_source, robot_joints));
+}
+
 Trajectory cycloidal_trajectory(const std::vector<CycloidalJoint>& joints, Index samples) {
   if (samples < 2) throw InputError(fmt::format("a trajectory needs at least 2 samples, got {}", samples));
   const Index n = static_cast<Index>(joints.size());

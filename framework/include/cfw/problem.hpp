@@ -57,7 +57,6 @@ class Problem {
   void reset_counts() const { counts_ = {}; }
 
  private:
-  void check_size(const char* what, Index got, Index expected) const;
   const Objective& objective_;
   Index model_variables_ = 0;
   Vector lower_, upper_, start_;

@@ -17,6 +17,9 @@ struct Trajectory {
   Index joint_count() const { return q.cols(); }
 };
 
+// Throws InputError naming both sources when the trajectory has another number of joints.
+void require_same_joints(const Trajectory& trajectory, const std::string& robot_source, Index robot_joints);
+
 // Eq. (28) of the paper: theta(t) = theta0 + (thetaT - theta0)/T (t - T/(2 pi) sin(2 pi t / T)).
 struct CycloidalJoint {
   double start = 0, end = 0, period = 10;  // rad (or m), rad (or m), s
