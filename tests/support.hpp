@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cfw/dynamics.hpp>
+#include <cfw/optimization.hpp>
 #include <cfw/robot.hpp>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,17 @@ inline Robot random_robot(Index n, unsigned seed, bool with_prismatic) {
     robot.links.push_back(link);
   }
   return robot;
+}
+
+// The paper's PUMA on its eq. (28) trajectory with the given plugins (options left empty).
+inline OptimizationRequest paper_request(const std::string& model, const std::string& objective, const std::string& solver) {
+  OptimizationRequest request;
+  request.robot = default_robot();
+  request.trajectory = default_trajectory(6);
+  request.model = model;
+  request.objective = objective;
+  request.solver = solver;
+  return request;
 }
 
 // Random joint states, one per sample (times only need to increase).

@@ -59,12 +59,7 @@ Parametrisation box(const Vector& lower, const Vector& upper) {
 }
 
 OptimizationRequest paper_problem(const std::string& solver, const OptionAssignments& model_options) {
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = "sevenpoint";
-  request.objective = "rms";
-  request.solver = solver;
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", solver);
   request.model_options = model_options;
   return request;
 }

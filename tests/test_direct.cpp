@@ -67,12 +67,7 @@ const std::vector<OptionAssignments> kOptionSets{
 };
 
 OptimizationResult solve(const std::string& solver, const OptionAssignments& solver_options, Evaluation evaluation) {
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = "sevenpoint";
-  request.objective = "rms";
-  request.solver = solver;
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", solver);
   request.solver_options = solver_options;
   request.evaluation = evaluation;
   return optimize(PluginRegistry(), request);
@@ -151,12 +146,7 @@ TEST_CASE("direct: a direct-mode solve reaches the regressor optimum (ipopt limi
 
 TEST_CASE("direct: objectives other than rms, and unimplemented options, are refused by name") {
   const PluginRegistry registry;
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = "sevenpoint";
-  request.objective = "torque";
-  request.solver = "ipopt";
+  OptimizationRequest request = test::paper_request("sevenpoint", "torque", "ipopt");
   request.evaluation = Evaluation::direct;
   CHECK_THROWS_WITH_AS(optimize(registry, request),
                        doctest::Contains("evaluation direct: objective 'torque' has no direct evaluation"),

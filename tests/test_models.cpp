@@ -96,12 +96,7 @@ Parameters10 link_segment(const Vector& stacked, Index link) { return stacked.se
 
 OptimizationResult solve(const std::string& model, const OptionAssignments& model_options, const std::string& solver,
                          const OptionAssignments& solver_options = {}, const OptionAssignments& objective_options = {}) {
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = model;
-  request.objective = "rms";
-  request.solver = solver;
+  OptimizationRequest request = test::paper_request(model, "rms", solver);
   request.model_options = model_options;
   request.objective_options = objective_options;
   request.solver_options = solver_options;

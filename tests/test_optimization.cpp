@@ -11,12 +11,7 @@ namespace {
 
 OptimizationResult solve(const std::string& solver, const OptionAssignments& solver_options,
                          const OptionAssignments& model_options = {}) {
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = "sevenpoint";
-  request.objective = "rms";
-  request.solver = solver;
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", solver);
   request.model_options = model_options;
   request.solver_options = solver_options;
   return optimize(PluginRegistry(), request);
@@ -108,12 +103,7 @@ TEST_CASE("optimization: a solver that stops early reports its status and best p
 }
 
 TEST_CASE("optimization: the kernel refuses a problem the solver cannot take, naming what it has") {
-  OptimizationRequest request;
-  request.robot = default_robot();
-  request.trajectory = default_trajectory(6);
-  request.model = "sevenpoint";
-  request.objective = "rms";
-  request.solver = "bounds_only";
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "bounds_only");
   // The paper's mass limits (eq. 29b) are one two-sided linear row per link.
   CHECK_THROWS_WITH_AS(optimize(PluginRegistry({std::string(CFW_FIXTURE_DIR) + "/bounds_only"}), request),
                        "solver bounds_only cannot take linear inequality constraints: this problem has 6; it is a "
