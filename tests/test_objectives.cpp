@@ -142,6 +142,16 @@ void check_derivatives(const Objective& o, const Vector& x, unsigned seed) {
   REQUIRE(j.rows() == m);
   REQUIRE(j.cols() == x.size());
   CHECK(row_difference(j, central_differences([&](const Vector& y) { return o.constraints(y); }, x)) < 1e-6);
+  if (o.has_sparse_jacobian()) {
+    // The sparse Jacobian is the dense one, in a pattern that does not depend on x.
+    SparseRowMatrix sparse = o.sparse_constraint_jacobian(x), elsewhere = o.sparse_constraint_jacobian(2 * x);
+    sparse.makeCompressed();
+    elsewhere.makeCompressed();
+    CHECK((Matrix(sparse) - j).cwiseAbs().maxCoeff() == 0);
+    REQUIRE(sparse.nonZeros() == elsewhere.nonZeros());
+    CHECK(std::equal(sparse.innerIndexPtr(), sparse.innerIndexPtr() + sparse.nonZeros(), elsewhere.innerIndexPtr()));
+    CHECK(std::equal(sparse.outerIndexPtr(), sparse.outerIndexPtr() + sparse.rows() + 1, elsewhere.outerIndexPtr()));
+  }
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.1, 1.0);
   const Vector lambda = Vector::NullaryExpr(m, [&] { return u(rng); });
@@ -380,6 +390,15 @@ TEST_CASE("max: at the auxiliary start the value is the direct Newton-Euler peak
     }
     CHECK(p.objective->constraint_bounds().upper.cwiseAbs().maxCoeff() == 0);
     CHECK((p.objective->auxiliary_lower().array() > 0).all());
+    // Sparse rows: the 7 point masses of each link from the term's joint to the tip, and its s_j.
+    REQUIRE(p.objective->has_sparse_jacobian());
+    SparseRowMatrix sparse = p.objective->sparse_constraint_jacobian(y);
+    sparse.makeCompressed();
+    for (Index joint = 0; joint < 4; ++joint)
+      for (Index q = 0; q < 2; ++q) {
+        const Index row = (2 * joint + q) * N;
+        CHECK(sparse.outerIndexPtr()[row + 1] - sparse.outerIndexPtr()[row] == 7 * (4 - joint) + 1);
+      }
   }
 }
 

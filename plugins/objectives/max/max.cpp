@@ -24,8 +24,9 @@
 // The floor keeps s away from 0 (Ipopt relaxes bounds by ~1e-8); a peak the optimum would push
 // below it stays at it, overstating z by at most w_j * floor.
 //
-// Exact constraint Jacobian (dense: terms * samples rows) and constraint Hessian; the
-// objective's own Hessian is zero.
+// Exact constraint Jacobian (terms * samples rows; also sparse, each row holding the model
+// variables that move its term and its own s_j) and constraint Hessian; the objective's own
+// Hessian is zero.
 #include "../common/rms_terms.hpp"
 
 #include <cfw/error.hpp>
@@ -89,7 +90,10 @@ class MaxObjective final : public cfw::Objective {
       for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}}) {
         if (weight == 0) continue;
         const std::vector<Index> rows = cfw::wrench_rows(type, quantity, mode_);
-        terms_.push_back({static_cast<Index>(rows.size()), reactions.affine_rows(i, rows)});
+        Term term{static_cast<Index>(rows.size()), reactions.affine_rows(i, rows), {}};
+        for (Index c = 0; c < variables_; ++c)
+          if (term.affine.col(c).cwiseAbs().maxCoeff() > 0) term.columns.push_back(c);
+        terms_.push_back(std::move(term));
         weights.push_back(weight);
       }
     }
@@ -158,18 +162,39 @@ class MaxObjective final : public cfw::Objective {
   Matrix constraint_jacobian(const cfw::VectorRef& x) const override {
     Matrix jacobian = Matrix::Zero(weights_.size() * samples_, x.size());
     for (Index j = 0; j < weights_.size(); ++j) {
-      const double s = peak(x, j);
-      const Vector v = values(j, x);
-      auto block = jacobian.block(j * samples_, 0, samples_, variables_);
-      Vector square = Vector::Zero(samples_);
-      for (Index c = 0; c < terms_[j].rows; ++c) {
-        const auto vc = v.segment(c * samples_, samples_);
-        block.noalias() += (2 / s * vc).asDiagonal() * terms_[j].affine.block(c * samples_, 0, samples_, variables_);
-        square += vc.cwiseAbs2();
-      }
-      jacobian.col(variables_ + j).segment(j * samples_, samples_) = -square.array() / (s * s) - 1;
+      Vector ds;
+      jacobian.block(j * samples_, 0, samples_, variables_) = term_jacobian(j, x, ds);
+      jacobian.col(variables_ + j).segment(j * samples_, samples_) = ds;
     }
     return jacobian;
+  }
+
+  // The same, sparse: row j*N + t holds the model variables that move term j's reactions at all
+  // (for an unreduced model, those of the links from its joint to the tip) and s_j alone.
+  bool has_sparse_jacobian() const override { return true; }
+  cfw::SparseRowMatrix sparse_constraint_jacobian(const cfw::VectorRef& x) const override {
+    const Index m = weights_.size() * samples_;
+    std::vector<int> outer(static_cast<std::size_t>(m) + 1, 0), inner;
+    std::vector<double> values;
+    Index nonzeros = 0;
+    for (const Term& term : terms_) nonzeros += samples_ * (static_cast<Index>(term.columns.size()) + 1);
+    inner.reserve(static_cast<std::size_t>(nonzeros));
+    values.reserve(static_cast<std::size_t>(nonzeros));
+    for (Index j = 0; j < weights_.size(); ++j) {
+      Vector ds;
+      const Matrix block = term_jacobian(j, x, ds);
+      for (Index t = 0; t < samples_; ++t) {
+        for (const Index c : terms_[j].columns) {
+          inner.push_back(static_cast<int>(c));
+          values.push_back(block(t, c));
+        }
+        inner.push_back(static_cast<int>(variables_ + j));
+        values.push_back(ds[t]);
+        outer[static_cast<std::size_t>(j * samples_ + t) + 1] = static_cast<int>(inner.size());
+      }
+    }
+    return Eigen::Map<const cfw::SparseRowMatrix>(m, x.size(), static_cast<Index>(inner.size()), outer.data(), inner.data(),
+                                                  values.data());
   }
 
   // Per row: [2 A_x^T A_x / s, -2 A_x^T v / s^2; ., 2 |v|^2 / s^3], weighted by its multiplier.
@@ -202,6 +227,7 @@ class MaxObjective final : public cfw::Objective {
   struct Term {
     Index rows;     // wrench rows of the magnitude (3, or 2 for a constraint part)
     Matrix affine;  // (rows * N) x (variables + 1): row c*N + t is wrench row c at sample t
+    std::vector<Index> columns;  // model variables with a non-zero entry in `affine`: the sparse pattern
   };
 
   // The peak variable of term j. Solvers stay within the bounds (Ipopt up to its bound relaxation
@@ -217,6 +243,22 @@ class MaxObjective final : public cfw::Objective {
     Vector square = Vector::Zero(samples_);
     for (Index c = 0; c < terms_[j].rows; ++c) square += v.segment(c * samples_, samples_).cwiseAbs2();
     return square;
+  }
+
+  // Term j's rows of the Jacobian over the model variables (N x variables), and in `ds` the
+  // derivative of each row by s_j.
+  Matrix term_jacobian(Index j, const cfw::VectorRef& x, Vector& ds) const {
+    const double s = peak(x, j);
+    const Vector v = values(j, x);
+    Matrix block = Matrix::Zero(samples_, variables_);
+    Vector square = Vector::Zero(samples_);
+    for (Index c = 0; c < terms_[j].rows; ++c) {
+      const auto vc = v.segment(c * samples_, samples_);
+      block.noalias() += (2 / s * vc).asDiagonal() * terms_[j].affine.block(c * samples_, 0, samples_, variables_);
+      square += vc.cwiseAbs2();
+    }
+    ds = -square.array() / (s * s) - 1;
+    return block;
   }
 
   std::vector<double> force_weights_, moment_weights_;

@@ -219,6 +219,35 @@ class SumObjective final : public cfw::Objective {
     return jacobian;
   }
 
+  // Sparse when a term's is (e.g. max's epigraph rows): the terms' patterns, columns moved to the
+  // sum's auxiliary offsets (a term without one gives every entry: still a fixed pattern).
+  bool has_sparse_jacobian() const override {
+    for (const Term& term : terms_)
+      if (term.constraints > 0 && term.objective->has_sparse_jacobian()) return true;
+    return false;
+  }
+  cfw::SparseRowMatrix sparse_constraint_jacobian(const cfw::VectorRef& x) const override {
+    std::vector<int> outer{0}, inner;
+    std::vector<double> values;
+    for (const Term& term : terms_) {
+      if (term.constraints == 0) continue;
+      cfw::SparseRowMatrix jk = term.objective->sparse_constraint_jacobian(local(x, term));
+      jk.makeCompressed();
+      check(jk.rows(), term.constraints, term, "sparse constraint Jacobian rows");
+      check(jk.cols(), variables_ + term.auxiliary, term, "sparse constraint Jacobian columns");
+      for (Index r = 0; r < jk.outerSize(); ++r) {
+        for (cfw::SparseRowMatrix::InnerIterator it(jk, r); it; ++it) {
+          const Index c = it.col();
+          inner.push_back(static_cast<int>(c < variables_ ? c : c + term.auxiliary_offset));
+          values.push_back(it.value());
+        }
+        outer.push_back(static_cast<int>(inner.size()));
+      }
+    }
+    return Eigen::Map<const cfw::SparseRowMatrix>(constraints_, x.size(), static_cast<Index>(inner.size()), outer.data(),
+                                                  inner.data(), values.data());
+  }
+
   Matrix constraint_hessian(const cfw::VectorRef& x, const cfw::VectorRef& multipliers) const override {
     Matrix h = Matrix::Zero(x.size(), x.size());
     for (const Term& term : terms_) {
