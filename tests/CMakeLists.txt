@@ -92,3 +92,9 @@ target_link_libraries(test_direct PRIVATE cfw_test_main nlohmann_json::nlohmann_
 add_test(NAME direct COMMAND test_direct)
 add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_solver_ipopt
   cfw_solver_nlopt)
+
+# Constraint screening (Objective::update_working_set) with the max objective.
+add_executable(test_screening test_screening.cpp)
+target_link_libraries(test_screening PRIVATE cfw_test_main)
+add_test(NAME screening COMMAND test_screening)
+add_dependencies(test_screening cfw_model_sevenpoint cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)

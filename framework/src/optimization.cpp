@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace cfw {
 
@@ -43,6 +44,17 @@ void check_capabilities(const Problem& problem, const SolverCapabilities& can, c
   if (linear > 0 && !can.linear_inequalities) refuse(linear, "linear inequality constraints");
   if (nonlinear > 0 && !can.nonlinear_inequalities) refuse(nonlinear, "nonlinear inequality constraints");
   if (equalities > 0 && !can.equalities) refuse(equalities, "equality constraints");
+}
+
+// A screened solve that has not settled by then is reported as not converged.
+constexpr std::size_t kMaxScreeningRounds = 30;
+
+void add_counts(EvaluationCounts& to, const EvaluationCounts& from) {
+  to.objective += from.objective;
+  to.gradient += from.gradient;
+  to.hessian += from.hessian;
+  to.constraints += from.constraints;
+  to.jacobian += from.jacobian;
 }
 
 }  // namespace
@@ -92,37 +104,77 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const std::shared_ptr<Objective> evaluated =
       request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
   evaluated->prepare(reactions);
-  const Problem problem(parametrisation, *evaluated);
+  // A screening objective chooses its first working set at the start point, before the Problem
+  // (which takes the Jacobian's pattern of the working set) exists.
+  const Vector start = Problem::start_point(parametrisation, *evaluated, parametrisation.start);
+  const bool screened = evaluated->update_working_set(start);
+  std::optional<Problem> problem;
+  problem.emplace(parametrisation, *evaluated);
   result.setup_seconds = seconds_since(setup_start);
   result.variable_count = model_parametrisation.variable_count() + evaluated->auxiliary_count();
 
-  check_capabilities(problem, solver->capabilities(), request.solver);
+  check_capabilities(*problem, solver->capabilities(), request.solver);
   // The original design: the model's (equimomental) start with the objective's auxiliary start,
   // not projected onto the bounds as problem.start() is for the solvers.
-  Vector original_x(problem.variable_count());
+  Vector original_x(problem->variable_count());
   original_x << parametrisation.start, evaluated->auxiliary_start(parametrisation.start);
-  const double original = problem.objective(original_x);
-  problem.reset_counts();
-  const auto solve_start = std::chrono::steady_clock::now();
-  result.summary = solver->solve(problem);
-  result.summary.seconds = seconds_since(solve_start);
-  result.summary.evaluations = problem.counts();
-  if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm
-  if (result.summary.x.size() != problem.variable_count()) {
-    result.summary.status = SolverStatus::failed;
-    result.summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",
-                                         result.summary.x.size(), problem.variable_count());
-    result.summary.x = problem.start();
+  const double original = problem->objective(original_x);
+  const auto solve_round = [&] {
+    problem->reset_counts();
+    const auto solve_start = std::chrono::steady_clock::now();
+    SolverSummary summary = solver->solve(*problem);
+    summary.seconds = seconds_since(solve_start);
+    summary.evaluations = problem->counts();
+    if (summary.x.size() != problem->variable_count()) {
+      summary.status = SolverStatus::failed;
+      summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",
+                                    summary.x.size(), problem->variable_count());
+      summary.x = problem->start();
+    }
+    return summary;
+  };
+  result.summary = solve_round();
+  if (screened) {
+    // Re-solve from the last point with the rows it violates added, until it violates none.
+    // The reported point keeps the model variables solved for, with the auxiliaries the full
+    // problem gives them there (the true peaks for `max`): feasible for every row.
+    const double initial = result.summary.initial_objective;
+    result.summary.working_set_rows.push_back(problem->nonlinear_count());
+    const Index m = problem->model_variable_count();
+    bool settled = false;
+    while (is_success(result.summary.status) && result.summary.working_set_rows.size() < kMaxScreeningRounds) {
+      if (!evaluated->update_working_set(result.summary.x)) {
+        settled = true;
+        break;
+      }
+      problem.emplace(parametrisation, *evaluated, Vector(result.summary.x.head(m)));
+      SolverSummary round = solve_round();
+      round.initial_objective = initial;
+      round.iterations += result.summary.iterations;
+      round.seconds += result.summary.seconds;
+      add_counts(round.evaluations, result.summary.evaluations);
+      round.history.insert(round.history.begin(), result.summary.history.begin(), result.summary.history.end());
+      round.working_set_rows = std::move(result.summary.working_set_rows);
+      round.working_set_rows.push_back(problem->nonlinear_count());
+      result.summary = std::move(round);
+    }
+    if (!settled && is_success(result.summary.status)) {
+      result.summary.status = SolverStatus::iteration_limit;
+      result.summary.message += fmt::format(" Screening: the working set still grew after {} rounds.",
+                                            kMaxScreeningRounds);
+    }
+    result.summary.x = Problem::start_point(parametrisation, *evaluated, result.summary.x.head(m));
   }
+  if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm
   const Vector& x = result.summary.x;
-  result.summary.constraint_violation = problem.constraint_violation(x);
+  result.summary.constraint_violation = problem->constraint_violation(x);
   result.original_objective = original;
-  result.optimized_objective = problem.objective(x);
+  result.optimized_objective = problem->objective(x);
   result.summary.objective = result.optimized_objective;
-  result.certificate = certify(problem, *evaluated, x);
+  result.certificate = certify(*problem, *evaluated, x);
 
   // Report the design in the model's own variables (undoing any pinning of flat directions).
-  const Index reduced_count = problem.model_variable_count();
+  const Index reduced_count = problem->model_variable_count();
   const Vector model_x = reduction ? reduction->expand(x.head(reduced_count)) : Vector(x.head(reduced_count));
   Vector full_x(model_x.size() + x.size() - reduced_count);
   full_x << model_x, x.tail(x.size() - reduced_count);

@@ -55,7 +55,23 @@ void validate(const Parametrisation& p) {
     throw PluginError("model map, offset or start point has a non-finite entry");
 }
 
-Problem::Problem(const Parametrisation& p, const Objective& objective) : objective_(objective) {
+Vector Problem::start_point(const Parametrisation& p, const Objective& objective, const VectorRef& model_x) {
+  const Index nx = p.variable_count(), na = objective.auxiliary_count();
+  check_size("model start point", model_x.size(), nx);
+  // Projected onto the bounds: solvers such as NLopt refuse a start outside them.
+  Vector start(nx + na);
+  start.head(nx) = model_x.cwiseMax(p.lower).cwiseMin(p.upper);
+  if (na > 0) {
+    const Vector aux = objective.auxiliary_start(start.head(nx));
+    check_size("objective auxiliary start", aux.size(), na);
+    start.tail(na) = aux;
+  }
+  if (!start.allFinite()) throw PluginError("objective auxiliary start has a non-finite entry");
+  return start;
+}
+
+Problem::Problem(const Parametrisation& p, const Objective& objective, const std::optional<Vector>& model_start)
+    : objective_(objective) {
   validate(p);
   const Index nx = p.variable_count();
   model_variables_ = nx;
@@ -82,16 +98,8 @@ Problem::Problem(const Parametrisation& p, const Objective& objective) : objecti
   nonlinear_upper_ = nonlinear.upper;
   require_ordered(nonlinear_lower_, nonlinear_upper_, {}, "objective constraint");
 
-  // Start from the model's equimomental point, projected onto the bounds (solvers such as
-  // NLopt refuse a start outside them).
-  start_.resize(nx + na);
-  start_.head(nx) = p.start.cwiseMax(p.lower).cwiseMin(p.upper);
-  if (na > 0) {
-    const Vector aux = objective.auxiliary_start(start_.head(nx));
-    check_size("objective auxiliary start", aux.size(), na);
-    start_.tail(na) = aux;
-  }
-  if (!start_.allFinite()) throw PluginError("objective auxiliary start has a non-finite entry");
+  // By default the model's equimomental point.
+  start_ = start_point(p, objective, model_start ? *model_start : p.start);
   if (nonlinear_count() > 0) {
     SparseRowMatrix pattern = objective.sparse_constraint_jacobian(start_);
     pattern.makeCompressed();

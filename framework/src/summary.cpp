@@ -1,6 +1,7 @@
 #include <cfw/solver.hpp>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace cfw {
 
@@ -42,6 +43,9 @@ std::string SolverSummary::full() const {
                                  evaluations.jacobian));
   row("wall time", fmt::format("{:.4f} s", seconds));
   row("constraint violation", fmt::format("{:.3e}", constraint_violation));
+  if (!working_set_rows.empty())
+    row("screening", fmt::format("{} rounds, working set of {} constraint rows", working_set_rows.size(),
+                                 fmt::join(working_set_rows, " -> ")));
   return out;
 }
 

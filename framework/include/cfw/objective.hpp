@@ -71,6 +71,16 @@ class Objective {
   virtual SparseRowMatrix sparse_constraint_jacobian(const VectorRef& x) const;
   // sum_k multipliers_k * Hessian(c_k); only called when has_hessian().
   virtual Matrix constraint_hessian(const VectorRef& x, const VectorRef& multipliers) const;
+
+  // Constraint screening, for objectives with one row per sample (epigraph forms): the solvers
+  // see only a working set of the rows (constraint_bounds() and the constraint functions give
+  // that set). The kernel calls this before the first solve at the start point, then at each
+  // solution; an objective that screens chooses its first working set on the first call and
+  // afterwards adds the rows of the full problem violated at x. Returns whether the working set
+  // changed: the kernel re-solves, warm-started, until it does not (README "Objectives", `max`).
+  // auxiliary_start(model x) must be feasible for the full problem: the kernel reports the
+  // model variables solved for with those auxiliaries. The default never screens.
+  virtual bool update_working_set(const VectorRef& /*x*/) { return false; }
 };
 
 }  // namespace cfw

@@ -11,6 +11,7 @@
 #include <cfw/objective.hpp>
 #include <cfw/types.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,13 @@ void validate(const Parametrisation& parametrisation);
 class Problem {
  public:
   // Throws InputError when bounds or constraints are inconsistent (min > max, NaN, sizes).
-  Problem(const Parametrisation& parametrisation, const Objective& objective);
+  // Solvers start at start_point(model_start), by default at the model's start point.
+  Problem(const Parametrisation& parametrisation, const Objective& objective,
+          const std::optional<Vector>& model_start = std::nullopt);
+
+  // model_x projected onto the model's bounds, followed by the objective's auxiliary start there.
+  static Vector start_point(const Parametrisation& parametrisation, const Objective& objective,
+                            const VectorRef& model_x);
 
   Index variable_count() const { return lower_.size(); }
   Index model_variable_count() const { return model_variables_; }

@@ -41,6 +41,10 @@ struct SolverSummary {
   double seconds = 0;             // wall time of the solve
   double constraint_violation = 0;
   std::vector<IterationRecord> history;
+  // A screened solve (Objective::update_working_set): the constraint rows the solver saw in each
+  // round, the last being the final working set; empty without screening. iterations,
+  // evaluations and seconds are then the rounds' totals.
+  std::vector<Index> working_set_rows;
 
   std::string brief() const;  // one line
   std::string full() const;   // a small table

@@ -24,9 +24,18 @@
 // The floor keeps s away from 0 (Ipopt relaxes bounds by ~1e-8); a peak the optimum would push
 // below it stays at it, overstating z by at most w_j * floor.
 //
-// Exact constraint Jacobian (terms * samples rows; also sparse, each row holding the model
-// variables that move its term and its own s_j) and constraint Hessian; the objective's own
-// Hessian is zero.
+// Exact constraint Jacobian (one row per term and sample of the working set, below; also sparse,
+// each row holding the model variables that move its term and its own s_j) and constraint
+// Hessian; the objective's own Hessian is zero.
+//
+// Screening (option screen, default true; Objective::update_working_set): the rows given to the
+// solver are those of a working set of samples per term, at first every local maximum in time of
+// |v_jt| at the start and its two neighbours. After each solve the kernel asks for the samples
+// that exceed their peak variable, s_j (1 + 1e-9); only local maxima in time need checking
+// (every sample is at most the leftmost global maximum, which is one), and each violated one is
+// added with its neighbours. When none is violated the point is feasible for every sample, so the
+// working set's optimum is the full problem's (up to that 1e-9). Without screening every sample's
+// row is given.
 #include "../common/rms_terms.hpp"
 
 #include <cfw/error.hpp>
@@ -34,6 +43,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -51,7 +61,8 @@ class MaxObjective final : public cfw::Objective {
       : force_weights_(cfw::objectives::non_negative_weights(options, kOwner, "force_weight")),
         moment_weights_(cfw::objectives::non_negative_weights(options, kOwner, "moment_weight")),
         mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full),
-        floor_(options.real("floor")) {
+        floor_(options.real("floor")),
+        screen_(options.boolean("screen")) {
     if (!(floor_ > 0))
       throw cfw::OptionError(fmt::format("{}: option floor={} is invalid: expected a positive number", kOwner,
                                          options.text("floor")));
@@ -73,6 +84,10 @@ class MaxObjective final : public cfw::Objective {
              {"floor", OptionType::real, "1e-4",
               "lower bound of every peak variable, in N or N m (the constraint |v|^2/s - s <= 0 needs s > 0); a peak "
               "the optimum would push below it stays at it",
+              {}},
+             {"screen", OptionType::boolean, "true",
+              "true: give the solver the constraints of a working set of samples (each term's local maxima in time), "
+              "re-solving with the samples that exceed their peak added until none does; false: every sample's",
               {}}},
             ""};
   }
@@ -90,7 +105,7 @@ class MaxObjective final : public cfw::Objective {
       for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}}) {
         if (weight == 0) continue;
         const std::vector<Index> rows = cfw::wrench_rows(type, quantity, mode_);
-        Term term{static_cast<Index>(rows.size()), reactions.affine_rows(i, rows), {}};
+        Term term{static_cast<Index>(rows.size()), reactions.affine_rows(i, rows), {}, {}, {}};
         for (Index c = 0; c < variables_; ++c)
           if (term.affine.col(c).cwiseAbs().maxCoeff() > 0) term.columns.push_back(c);
         terms_.push_back(std::move(term));
@@ -98,6 +113,39 @@ class MaxObjective final : public cfw::Objective {
       }
     }
     weights_ = Eigen::Map<const Vector>(weights.data(), static_cast<Index>(weights.size()));
+    screened_ = false;
+    update_offsets();
+  }
+
+  // The first call restricts every term to its local maxima at x (and their neighbours); later
+  // calls add the local maxima that exceed s_j (1 + kViolation), with their neighbours.
+  bool update_working_set(const cfw::VectorRef& x) override {
+    if (!screen_) return false;
+    bool changed = !screened_;
+    for (Index j = 0; j < weights_.size(); ++j) {
+      Term& term = terms_[j];
+      const Vector norms = squares(term.affine, term.rows, x).cwiseSqrt();
+      const double limit = screened_ ? peak(x, j) * (1 + kViolation) : -1;
+      std::vector<Index> samples = screened_ ? term.samples : std::vector<Index>{};
+      const std::size_t before = samples.size();
+      for (Index t = 0; t < samples_; ++t) {
+        const bool local_maximum = (t == 0 || norms[t] > norms[t - 1]) && (t + 1 == samples_ || norms[t] >= norms[t + 1]);
+        if (!local_maximum || !(norms[t] > limit)) continue;
+        for (Index u = std::max<Index>(t - 1, 0); u <= std::min(t + 1, samples_ - 1); ++u) samples.push_back(u);
+      }
+      std::sort(samples.begin(), samples.end());
+      samples.erase(std::unique(samples.begin(), samples.end()), samples.end());
+      if (screened_ && samples.size() == before) continue;
+      changed = true;
+      term.samples = std::move(samples);
+      const Index k = static_cast<Index>(term.samples.size());
+      term.working.resize(term.rows * k, variables_ + 1);
+      for (Index c = 0; c < term.rows; ++c)
+        for (Index i = 0; i < k; ++i) term.working.row(c * k + i) = term.affine.row(c * samples_ + term.samples[i]);
+    }
+    screened_ = true;
+    update_offsets();
+    return changed;
   }
 
   Index auxiliary_count() const override { return weights_.size(); }
@@ -108,17 +156,19 @@ class MaxObjective final : public cfw::Objective {
   // The peaks at the start: feasible, every term's constraint active at its peak sample.
   Vector auxiliary_start(const cfw::VectorRef& model_x) const override {
     Vector s(weights_.size());
-    for (Index j = 0; j < weights_.size(); ++j) s[j] = std::max(std::sqrt(squares(j, model_x).maxCoeff()), floor_);
+    for (Index j = 0; j < weights_.size(); ++j)
+      s[j] = std::max(std::sqrt(squares(terms_[j].affine, terms_[j].rows, model_x).maxCoeff()), floor_);
     return s;
   }
 
   // sum_j w_j max_t |A_jt [x; 1]| <= sum_j w_j s_j on the feasible set, equal where the peaks are
   // tight. Only the samples within a relative 1e-3 of each peak at x are given (a subset still
-  // gives a minorant, and it holds every sample the certificate counts as active).
+  // gives a minorant, and it holds every sample the certificate counts as active), over every
+  // sample whatever the working set.
   std::vector<cfw::NormTerm> certificate_terms(const cfw::VectorRef& x) const override {
     std::vector<cfw::NormTerm> terms;
     for (Index j = 0; j < weights_.size(); ++j) {
-      const Vector norms = squares(j, x).cwiseSqrt();
+      const Vector norms = squares(terms_[j].affine, terms_[j].rows, x).cwiseSqrt();
       const double peak = norms.maxCoeff();
       cfw::NormTerm term{weights_[j], {}};
       for (Index t = 0; t < samples_; ++t) {
@@ -144,53 +194,54 @@ class MaxObjective final : public cfw::Objective {
   Matrix hessian(const cfw::VectorRef& x) const override { return Matrix::Zero(x.size(), x.size()); }
 
   cfw::NonlinearConstraintBounds constraint_bounds() const override {
-    const Index m = weights_.size() * samples_;
+    const Index m = offsets_.back();
     return {Vector::Constant(m, -std::numeric_limits<double>::infinity()), Vector::Zero(m)};
   }
 
-  // Row j*N + t: term j at sample t.
+  // Row offsets_[j] + k: term j at the k-th sample of its working set.
   Vector constraints(const cfw::VectorRef& x) const override {
-    Vector c(weights_.size() * samples_);
+    Vector c(offsets_.back());
     for (Index j = 0; j < weights_.size(); ++j) {
       const double s = peak(x, j);
-      c.segment(j * samples_, samples_) = squares(j, x).array() / s - s;
+      c.segment(offsets_[j], set_size(j)) = squares(set_rows(j), terms_[j].rows, x).array() / s - s;
     }
     return c;
   }
 
   // d c / dx = 2 A_x^T v / s,  d c / ds = -|v|^2 / s^2 - 1.
   Matrix constraint_jacobian(const cfw::VectorRef& x) const override {
-    Matrix jacobian = Matrix::Zero(weights_.size() * samples_, x.size());
+    Matrix jacobian = Matrix::Zero(offsets_.back(), x.size());
     for (Index j = 0; j < weights_.size(); ++j) {
       Vector ds;
-      jacobian.block(j * samples_, 0, samples_, variables_) = term_jacobian(j, x, ds);
-      jacobian.col(variables_ + j).segment(j * samples_, samples_) = ds;
+      jacobian.block(offsets_[j], 0, set_size(j), variables_) = term_jacobian(j, x, ds);
+      jacobian.col(variables_ + j).segment(offsets_[j], set_size(j)) = ds;
     }
     return jacobian;
   }
 
-  // The same, sparse: row j*N + t holds the model variables that move term j's reactions at all
+  // The same, sparse: term j's rows hold the model variables that move its reactions at all
   // (for an unreduced model, those of the links from its joint to the tip) and s_j alone.
   bool has_sparse_jacobian() const override { return true; }
   cfw::SparseRowMatrix sparse_constraint_jacobian(const cfw::VectorRef& x) const override {
-    const Index m = weights_.size() * samples_;
+    const Index m = offsets_.back();
     std::vector<int> outer(static_cast<std::size_t>(m) + 1, 0), inner;
     std::vector<double> values;
     Index nonzeros = 0;
-    for (const Term& term : terms_) nonzeros += samples_ * (static_cast<Index>(term.columns.size()) + 1);
+    for (Index j = 0; j < weights_.size(); ++j)
+      nonzeros += set_size(j) * (static_cast<Index>(terms_[j].columns.size()) + 1);
     inner.reserve(static_cast<std::size_t>(nonzeros));
     values.reserve(static_cast<std::size_t>(nonzeros));
     for (Index j = 0; j < weights_.size(); ++j) {
       Vector ds;
       const Matrix block = term_jacobian(j, x, ds);
-      for (Index t = 0; t < samples_; ++t) {
+      for (Index t = 0; t < set_size(j); ++t) {
         for (const Index c : terms_[j].columns) {
           inner.push_back(static_cast<int>(c));
           values.push_back(block(t, c));
         }
         inner.push_back(static_cast<int>(variables_ + j));
         values.push_back(ds[t]);
-        outer[static_cast<std::size_t>(j * samples_ + t) + 1] = static_cast<int>(inner.size());
+        outer[static_cast<std::size_t>(offsets_[j] + t) + 1] = static_cast<int>(inner.size());
       }
     }
     return Eigen::Map<const cfw::SparseRowMatrix>(m, x.size(), static_cast<Index>(inner.size()), outer.data(), inner.data(),
@@ -202,16 +253,18 @@ class MaxObjective final : public cfw::Objective {
     Matrix h = Matrix::Zero(x.size(), x.size());
     auto top = h.topLeftCorner(variables_, variables_);
     for (Index j = 0; j < weights_.size(); ++j) {
-      const auto lambda = multipliers.segment(j * samples_, samples_);
+      const Index k = set_size(j);
+      if (k == 0) continue;
+      const auto lambda = multipliers.segment(offsets_[j], k);
       if (lambda.cwiseAbs().maxCoeff() == 0) continue;
       const double s = peak(x, j);
       const Index a = variables_ + j;
-      const Vector v = values(j, x);
+      const Vector v = values(set_rows(j), x);
       Vector cross = Vector::Zero(variables_);
       double ss = 0;
       for (Index c = 0; c < terms_[j].rows; ++c) {
-        const auto rows = terms_[j].affine.block(c * samples_, 0, samples_, variables_);
-        const auto vc = v.segment(c * samples_, samples_);
+        const auto rows = set_rows(j).block(c * k, 0, k, variables_);
+        const auto vc = v.segment(c * k, k);
         top.noalias() += rows.transpose() * ((2 / s) * lambda).asDiagonal() * rows;
         cross.noalias() -= (2 / (s * s)) * (rows.transpose() * lambda.cwiseProduct(vc));
         ss += 2 / (s * s * s) * lambda.dot(vc.cwiseAbs2());
@@ -224,37 +277,54 @@ class MaxObjective final : public cfw::Objective {
   }
 
  private:
+  // A relative excess over its peak variable that makes a sample join the working set.
+  static constexpr double kViolation = 1e-9;
+
   struct Term {
     Index rows;     // wrench rows of the magnitude (3, or 2 for a constraint part)
     Matrix affine;  // (rows * N) x (variables + 1): row c*N + t is wrench row c at sample t
     std::vector<Index> columns;  // model variables with a non-zero entry in `affine`: the sparse pattern
+    std::vector<Index> samples;  // the working set when screened, increasing
+    Matrix working;              // affine's rows of the working set: row c*K + k is row c at samples[k]
   };
 
   // The peak variable of term j. Solvers stay within the bounds (Ipopt up to its bound relaxation
   // of ~1e-8, far below the floor); the guard only keeps a stray point from dividing by zero.
   double peak(const cfw::VectorRef& x, Index j) const { return std::max(x[variables_ + j], 0.5 * floor_); }
 
-  // Term j's rows at every sample, stacked as in Term::affine.
-  Vector values(Index j, const cfw::VectorRef& x) const {
-    return terms_[j].affine.leftCols(variables_) * x.head(variables_) + terms_[j].affine.col(variables_);
+  // Term j's rows given to the solver (its working set, or every sample) and their sample count.
+  const Matrix& set_rows(Index j) const { return screened_ ? terms_[j].working : terms_[j].affine; }
+  Index set_size(Index j) const { return screened_ ? static_cast<Index>(terms_[j].samples.size()) : samples_; }
+  void update_offsets() {
+    offsets_.assign(1, 0);
+    for (Index j = 0; j < weights_.size(); ++j) offsets_.push_back(offsets_.back() + set_size(j));
   }
-  Vector squares(Index j, const cfw::VectorRef& x) const {
-    const Vector v = values(j, x);
-    Vector square = Vector::Zero(samples_);
-    for (Index c = 0; c < terms_[j].rows; ++c) square += v.segment(c * samples_, samples_).cwiseAbs2();
+
+  // Rows stacked as in Term::affine (row c*K + k: wrench row c at sample k) evaluated at x.
+  Vector values(const Matrix& affine, const cfw::VectorRef& x) const {
+    return affine.leftCols(variables_) * x.head(variables_) + affine.col(variables_);
+  }
+  // The squared magnitude at each of their K samples.
+  Vector squares(const Matrix& affine, Index rows, const cfw::VectorRef& x) const {
+    const Index k = affine.rows() / rows;
+    const Vector v = values(affine, x);
+    Vector square = Vector::Zero(k);
+    for (Index c = 0; c < rows; ++c) square += v.segment(c * k, k).cwiseAbs2();
     return square;
   }
 
-  // Term j's rows of the Jacobian over the model variables (N x variables), and in `ds` the
+  // Term j's rows of the Jacobian over the model variables (K x variables), and in `ds` the
   // derivative of each row by s_j.
   Matrix term_jacobian(Index j, const cfw::VectorRef& x, Vector& ds) const {
     const double s = peak(x, j);
-    const Vector v = values(j, x);
-    Matrix block = Matrix::Zero(samples_, variables_);
-    Vector square = Vector::Zero(samples_);
+    const Index k = set_size(j);
+    const Matrix& affine = set_rows(j);
+    const Vector v = values(affine, x);
+    Matrix block = Matrix::Zero(k, variables_);
+    Vector square = Vector::Zero(k);
     for (Index c = 0; c < terms_[j].rows; ++c) {
-      const auto vc = v.segment(c * samples_, samples_);
-      block.noalias() += (2 / s * vc).asDiagonal() * terms_[j].affine.block(c * samples_, 0, samples_, variables_);
+      const auto vc = v.segment(c * k, k);
+      block.noalias() += (2 / s * vc).asDiagonal() * affine.block(c * k, 0, k, variables_);
       square += vc.cwiseAbs2();
     }
     ds = -square.array() / (s * s) - 1;
@@ -264,8 +334,11 @@ class MaxObjective final : public cfw::Objective {
   std::vector<double> force_weights_, moment_weights_;
   cfw::MomentMode mode_;
   double floor_;
+  bool screen_;
+  bool screened_ = false;  // the working sets are in use (after the first update_working_set)
   Index variables_ = 0, samples_ = 0;
   std::vector<Term> terms_;
+  std::vector<Index> offsets_{0};  // term j's first constraint row; the last entry is the row count
   Vector weights_;
 };
 
