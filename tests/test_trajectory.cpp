@@ -136,7 +136,7 @@ TEST_CASE("trajectory: files, and their errors with file, line and field") {
                          doctest::Contains("nan.csv:2: column 2: value must be finite, got 'nan'"), InputError);
     test::write_file(dir / "text.csv", "time,q1\n0,0\n1,x\n");
     CHECK_THROWS_WITH_AS(load_trajectory((dir / "text.csv").string(), 1),
-                         doctest::Contains("text.csv:3: expected numbers"), InputError);
+                         doctest::Contains("text.csv:3: column 2: expected a number, got 'x'"), InputError);
   }
   SUBCASE("YAML cycloidal") {
     test::write_file(dir / "c.yaml", "type: cycloidal\nsamples: 11\nperiod: 2\nend: 90\n");
@@ -561,6 +561,9 @@ tasks:
         "twice.yaml:4: tasks[1].name: task 'pick' is named twice");
   fails("nested.yaml", "type: tasks\ntasks:\n  - {trajectory: shift.yaml}\n",
         "nested.yaml:3: tasks[0].trajectory: '" + (dir / "shift.yaml").string() + "' is itself a task set");
+  // A set that names itself once recursed until the stack overflowed (exit 139, no message).
+  fails("self.yaml", "type: tasks\ntasks:\n  - {trajectory: self.yaml}\n",
+        "self.yaml:3: tasks[0].trajectory: '" + (dir / "self.yaml").string() + "' is itself a task set");
   fails("missing.yaml", "type: tasks\ntasks:\n  - {trajectory: nowhere.yaml}\n", "nowhere.yaml");
   fails("empty.yaml", "type: tasks\ntasks: []\n", "empty.yaml:2: tasks: expected a non-empty list of tasks");
 }

@@ -103,11 +103,17 @@ struct Source {
   }
 };
 
+// A mapping's key as text (a list or mapping as a key is refused).
+std::string key_text(const Source& s, const YAML::Node& key, const std::string& field) {
+  if (!key.IsScalar()) s.fail(key, field.empty() ? "(top level)" : field, "expected names, got a list or mapping as a key");
+  return key.Scalar();
+}
+
 void check_keys(const Source& s, const YAML::Node& map, const std::string& field,
                 const std::vector<std::string>& allowed) {
   if (!map.IsMap()) s.fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = key_text(s, entry.first, field);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const std::string suggestion = closest_match(key, allowed);
     s.fail(entry.first, field.empty() ? key : field + "." + key,
@@ -187,7 +193,7 @@ OptionList option_map(const Source& s, const YAML::Node& node, const std::string
   if (node.IsNull()) return out;
   if (!node.IsMap()) s.fail(node, field, "expected a mapping of option names to values");
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = key_text(s, entry.first, field);
     merge(out, {key, option_value(s, entry.second, field + "." + key), s.at(entry.first, field + "." + key)});
   }
   return out;
@@ -201,7 +207,7 @@ SolverSettings solver_option_map(const Source& s, const YAML::Node& node, const 
   if (!node || node.IsNull()) return out;
   if (!node.IsMap()) s.fail(node, field, "expected a mapping of solvers (name or name:algorithm) to their options");
   for (const auto& entry : node) {
-    const std::string spec = entry.first.as<std::string>();
+    const std::string spec = key_text(s, entry.first, field);
     spec_where.emplace(spec, s.at(entry.first, field + "." + spec));
     out.emplace_back(spec, option_map(s, entry.second, field + "." + spec));
   }
@@ -1182,6 +1188,8 @@ void add_options(CLI::App& command, Settings& settings) {
       ->needs(plot);
   command.add_option("--plugin-path", settings.plugin_path, "directory searched for plugins first (repeatable)");
 }
+
+void check_case_file(const Settings& settings, const PluginRegistry& registry) { read_plan(settings, registry); }
 
 int run(const Settings& settings) {
   const auto start = std::chrono::steady_clock::now();

@@ -32,12 +32,14 @@ Options direct_rms_options(const PluginRegistry& registry, const OptimizationReq
   const PluginInfo info = registry.find(PluginKind::objective, request.objective).info;
   const Options options = Options::parse("objective rms", info.options, request.objective_options,
                                          info.native_option_prefix);
-  for (const auto& [key, value] : request.objective_options)
+  for (const auto& option : request.objective_options) {
+    const std::string& key = option.first;  // not a structured binding: clang 14 cannot capture one
     if (std::find_if(std::begin(kDirectRmsOptions), std::end(kDirectRmsOptions),
                      [&](const char* name) { return key == name; }) == std::end(kDirectRmsOptions))
       throw OptionError(fmt::format("{}: objective rms option '{}' is not implemented in direct evaluation (only "
                                     "force_weight, moment_weight, moment are)",
                                     kOwner, key));
+  }
   return options;
 }
 

@@ -314,7 +314,7 @@ Trajectory read_csv_trajectory(const std::string& path, Index joints, bool& with
     if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
     std::vector<double> values;
     std::size_t begin = 0;
-    bool numeric = true;
+    std::string not_a_number;  // the first cell that is not a number, as "column k: ... 'cell'"
     while (true) {
       const auto comma = line.find(',', begin);
       std::string cell = line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
@@ -323,7 +323,8 @@ Trajectory read_csv_trajectory(const std::string& path, Index joints, bool& with
       double value = 0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
       if (ec != std::errc() || ptr != cell.data() + cell.size() || cell.empty()) {
-        numeric = false;
+        if (not_a_number.empty())
+          not_a_number = fmt::format("column {}: expected a number, got '{}'", values.size() + 1, cell);
       } else if (!std::isfinite(value)) {
         throw InputError(fmt::format("{}:{}: column {}: value must be finite, got '{}'", path, line_number,
                                      values.size() + 1, cell));
@@ -332,12 +333,12 @@ Trajectory read_csv_trajectory(const std::string& path, Index joints, bool& with
       if (comma == std::string::npos) break;
       begin = comma + 1;
     }
-    if (!numeric) {
+    if (!not_a_number.empty()) {
       if (rows.empty() && columns < 0) {  // a header line
         columns = static_cast<Index>(values.size());
         continue;
       }
-      throw InputError(fmt::format("{}:{}: expected numbers separated by commas", path, line_number));
+      throw InputError(fmt::format("{}:{}: {}", path, line_number, not_a_number));
     }
     const Index count = static_cast<Index>(values.size());
     if (count != 1 + joints && count != 1 + 3 * joints)
@@ -385,11 +386,15 @@ std::string field_name(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
+// More would not fit in memory (the reactions keep several numbers per sample and joint).
+constexpr Index kMaxSamples = 1000000;
+
 Index read_samples(const yaml::Context& c, const YAML::Node& root) {
   const YAML::Node node = root["samples"];
   if (!node) return 1001;
   const Index samples = yaml::integer(c, node, "samples");
   if (samples < 2) c.fail(node, "samples", fmt::format("must be at least 2, got {}", samples));
+  if (samples > kMaxSamples) c.fail(node, "samples", fmt::format("must be at most {}, got {}", kMaxSamples, samples));
   return samples;
 }
 
@@ -516,6 +521,14 @@ Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, I
 
 Trajectory load_trajectory_file(const std::string& path, Index joints);
 
+// Whether `path` is a YAML task set: checked before a task set loads it as one of its tasks, since
+// a set that named itself (or one that names it) would otherwise recurse without end.
+bool is_task_set_file(const std::string& path) {
+  if (!path.ends_with(".yaml") && !path.ends_with(".yml")) return false;
+  const YAML::Node root = yaml::load(read_text_file(path, "trajectory"), path);
+  return root.IsMap() && root["type"] && root["type"].IsScalar() && root["type"].Scalar() == "tasks";
+}
+
 // A task set: trajectory files (relative to this one), each with its share of the duty cycle.
 Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index joints) {
   yaml::check_keys(c, root, "", {"type", "tasks"});
@@ -536,9 +549,9 @@ Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index j
     const YAML::Node file = yaml::required(c, task, field, "trajectory");
     std::filesystem::path path = yaml::text(c, file, field + ".trajectory");
     if (path.is_relative()) path = std::filesystem::path(c.file).parent_path() / path;
-    part.trajectory = load_trajectory_file(path.string(), joints);
-    if (!part.trajectory.tasks.empty())
+    if (is_task_set_file(path.string()))
       c.fail(file, field + ".trajectory", fmt::format("'{}' is itself a task set; task sets do not nest", path.string()));
+    part.trajectory = load_trajectory_file(path.string(), joints);
     parts.push_back(std::move(part));
   }
   return combine_tasks(parts, c.file);
@@ -586,6 +599,19 @@ Trajectory load_trajectory_file(const std::string& path, Index joints) {
 
 }  // namespace
 
-Trajectory load_trajectory(const std::string& path, Index joints) { return load_trajectory_file(path, joints); }
+Trajectory load_trajectory(const std::string& path, Index joints) {
+  Trajectory trajectory = load_trajectory_file(path, joints);
+  // Finite inputs can still give an infinite motion (a period of 1e-300 s, vias 1e-300 s apart).
+  const std::pair<const char*, const Matrix*> quantities[] = {
+      {"position", &trajectory.q}, {"velocity", &trajectory.qd}, {"acceleration", &trajectory.qdd}};
+  for (const auto& [name, values] : quantities)
+    for (Index s = 0; s < values->rows(); ++s)
+      for (Index j = 0; j < values->cols(); ++j)
+        if (!std::isfinite((*values)(s, j)))
+          throw InputError(fmt::format("{}: the {} of joint {} at t = {} s (sample {}) is not finite: the motion is too "
+                                       "fast for doubles (a period, duration or time between vias too short?)",
+                                       path, name, j + 1, trajectory.time[s], s + 1));
+  return trajectory;
+}
 
 }  // namespace cfw

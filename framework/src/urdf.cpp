@@ -25,6 +25,7 @@ struct XmlIndex {
   std::string source;
   std::map<std::string, int> link_line, joint_line;
   std::map<std::string, std::vector<std::string>> child_of;  // link -> joints whose child it is
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // link -> first joint and parent link
 
   [[noreturn]] void fail(const std::map<std::string, int>& lines, const std::string& name, const std::string& what) const {
     const auto it = lines.find(name);
@@ -50,8 +51,13 @@ XmlIndex index_xml(const std::string& text, const std::string& source) {
     const char* name = e->Attribute("name");
     if (name == nullptr) continue;  // urdfdom reports it
     index.joint_line[name] = e->Row();
-    if (const TiXmlElement* child = e->FirstChildElement("child"))
-      if (const char* link = child->Attribute("link")) index.child_of[link].push_back(name);
+    const TiXmlElement* child = e->FirstChildElement("child");
+    const TiXmlElement* parent = e->FirstChildElement("parent");
+    if (const char* link = child ? child->Attribute("link") : nullptr) {
+      index.child_of[link].push_back(name);
+      if (const char* parent_link = parent ? parent->Attribute("link") : nullptr)
+        index.parent_of.emplace(link, std::pair{std::string(name), std::string(parent_link)});
+    }
   }
   return index;
 }
@@ -140,6 +146,20 @@ Robot parse_urdf(const std::string& text, const std::string& source_name) {
     if (joints.size() > 1)
       xml.fail_link(link, fmt::format("link '{}' is the child of joints '{}' and '{}': a closed loop; cfw handles serial "
                                       "chains only", link, joints[0], joints[1]));
+  // Joints leading back to where they start (a link its own parent, or a ring) are a closed loop
+  // cut off from the root, which urdfdom would accept and cfw would leave out of the chain.
+  for (const auto& entry : xml.parent_of) {
+    const std::string& link = entry.first;
+    std::string at = link;
+    for (std::size_t step = 0; step < xml.parent_of.size(); ++step) {
+      const auto up = xml.parent_of.find(at);
+      if (up == xml.parent_of.end()) break;
+      at = up->second.second;
+      if (at == link)
+        xml.fail_joint(up->second.first, fmt::format("joint '{}' closes a loop: link '{}' is its own ancestor; cfw "
+                                                     "handles serial chains only", up->second.first, link));
+    }
+  }
   const urdf::ModelInterfaceSharedPtr model = parse_model(text, source_name);
 
   Robot robot;

@@ -16,7 +16,9 @@ void check_keys(const Context& c, const YAML::Node& map, const std::string& fiel
                 std::initializer_list<const char*> allowed) {
   if (!map.IsMap()) c.fail(map, field, "expected a mapping of keys to values");
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar())
+      c.fail(entry.first, field.empty() ? "(top level)" : field, "expected field names, got a list or mapping as a key");
+    const std::string key = entry.first.Scalar();
     bool known = false;
     std::vector<std::string> names;
     for (const char* name : allowed) {

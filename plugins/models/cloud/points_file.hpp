@@ -68,7 +68,9 @@ struct Reader {
   void check_keys(const YAML::Node& map, const std::string& field, const std::vector<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar())
+        fail(entry.first, field.empty() ? "(top level)" : field, "expected field names, got a list or mapping as a key");
+      const std::string key = entry.first.Scalar();
       bool known = false;
       for (const auto& name : allowed) known = known || key == name;
       if (!known) {
