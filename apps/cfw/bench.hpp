@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+namespace cfw {
+class PluginRegistry;
+}
+
 namespace cfw::bench {
 
 struct Settings {
@@ -31,5 +35,9 @@ void add_options(CLI::App& command, Settings& settings);
 // PluginError 3, plot::PlotError 5, anything else 1). Under MPI only rank 0 throws; the other
 // ranks return the same code without printing.
 int run(const Settings& settings);
+
+// Reads and checks the case file as run() does before it solves anything (solvers, plugins and
+// their options, robots, trajectories), throwing the same errors; the case-file fuzz target's entry.
+void check_case_file(const Settings& settings, const PluginRegistry& registry);
 
 }  // namespace cfw::bench

@@ -1,0 +1,7 @@
+// The native robot file (YAML): framework/src/robot_file.cpp and yaml_fields.cpp.
+#include "robot_common.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  cfw::fuzz::expect_clean_errors([&] { cfw::fuzz::check_robot(cfw::parse_robot(cfw::fuzz::text(data, size), "fuzz.yaml")); });
+  return 0;
+}
