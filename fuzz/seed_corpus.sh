@@ -61,8 +61,10 @@ for file in tests/bad_inputs/*; do
     *.urdf) cp "$file" "$out/urdf/" ;;
     */trajectory_*.yaml) cp "$file" "$out/trajectory_yaml/" ;;
     */trajectory_*.csv) cp "$file" "$out/trajectory_csv/" ;;
-    */reactions_*.csv) cp "$file" "$out/plot_csv/" ;;
     */case_*.yaml) cp "$file" "$out/case_file/" ;;
   esac
+done
+for directory in tests/bad_inputs/plot_*/; do
+  for file in "$directory"*.csv; do cp "$file" "$out/plot_csv/$(basename "$directory")_$(basename "$file")"; done
 done
 for target in "$out"/*; do echo "seed_corpus: $(ls "$target" | wc -l) inputs for $(basename "$target")"; done

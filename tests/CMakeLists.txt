@@ -24,7 +24,8 @@ cfw_fixture_plugin(twin_b duplicate)
 cfw_fixture_plugin(override override)
 cfw_fixture_plugin(bounds_only bounds_only solver)
 
-foreach(component options robot urdf trajectory dynamics model objective plugins optimization certificate cli plot)
+foreach(component options robot urdf trajectory dynamics model objective plugins optimization certificate cli plot
+    bad_inputs)
   add_executable(test_${component} test_${component}.cpp)
   target_link_libraries(test_${component} PRIVATE cfw_test_main)
   add_test(NAME ${component} COMMAND test_${component})
@@ -37,6 +38,7 @@ target_link_libraries(test_plot PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_plugins fixture_wrong_api fixture_no_descriptor fixture_twin_a fixture_twin_b fixture_override
   cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 add_dependencies(test_cli cfw_cli fixture_wrong_api fixture_no_descriptor fixture_twin_a fixture_twin_b)
+add_dependencies(test_bad_inputs cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 add_dependencies(test_plot cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt)
 add_dependencies(test_optimization cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt
   fixture_bounds_only)

@@ -1,0 +1,3 @@
+solvers: [ipopt]
+cases:
+  - {name: a, robot: robot_nan_mass.yaml, model: sevenpoint, objective: rms}

@@ -1,0 +1,6 @@
+solvers: [ipopt]
+cases:
+  - name: a
+    model: sevenpoint
+    objective: rms
+    model_options: {[nonnegative]: true}

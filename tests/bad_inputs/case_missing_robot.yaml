@@ -1,0 +1,3 @@
+solvers: [ipopt]
+cases:
+  - {name: a, robot: nothere.yaml, model: sevenpoint, objective: rms}

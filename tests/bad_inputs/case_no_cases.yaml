@@ -1,0 +1,2 @@
+solvers: [ipopt]
+description: no cases

@@ -1,0 +1,5 @@
+cases:
+  - name: a
+    model: sevenpoint
+    objective: rms
+    solver_options: {ipopt: {tol: 1e-8}

@@ -1,0 +1,4 @@
+solvers: [ipopt]
+cases:
+  - {name: a, model: sevenpoint, objective: rms}
+  - {name: a, model: sevenpoint, objective: rms}

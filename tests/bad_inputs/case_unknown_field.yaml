@@ -1,0 +1,4 @@
+solvers: [ipopt]
+repetition: 2
+cases:
+  - {name: a, model: sevenpoint, objective: rms}

@@ -1,0 +1,6 @@
+solvers: [ipopt]
+cases:
+  - name: a
+    model: sevenpoint
+    model_options: {nonnegativ: true}
+    objective: rms

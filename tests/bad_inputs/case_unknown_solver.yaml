@@ -1,0 +1,3 @@
+solvers: [snopt]
+cases:
+  - {name: a, model: sevenpoint, objective: rms}

@@ -1,0 +1,2 @@
+name: keys
+[links, gravity]: 1

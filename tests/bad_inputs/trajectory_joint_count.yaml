@@ -1,0 +1,5 @@
+type: quintic
+samples: 11
+joints:
+  - {end: 90}
+  - {end: 45}

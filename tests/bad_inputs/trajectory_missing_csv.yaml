@@ -1,0 +1,2 @@
+type: csv
+file: nothere.csv

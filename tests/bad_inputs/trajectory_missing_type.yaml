@@ -1,0 +1,2 @@
+samples: 11
+period: 2

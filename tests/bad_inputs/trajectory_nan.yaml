@@ -1,0 +1,2 @@
+type: cycloidal
+end: .nan

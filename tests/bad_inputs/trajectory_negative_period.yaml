@@ -1,0 +1,2 @@
+type: cycloidal
+period: -1

@@ -1,0 +1,2 @@
+type: cycloidal
+samples: 100000000000

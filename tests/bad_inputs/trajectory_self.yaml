@@ -1,0 +1,3 @@
+type: tasks
+tasks:
+  - {name: self, trajectory: trajectory_self.yaml}

@@ -1,0 +1,3 @@
+type: tasks
+tasks:
+  - {name: a, trajectory: trajectory_unknown_field.yaml, weight: -1}

@@ -1,0 +1,3 @@
+type: cycloidal
+period: 1e-300
+samples: 11

@@ -1,0 +1,2 @@
+type: cycloidal
+duration: 3

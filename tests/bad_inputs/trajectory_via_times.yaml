@@ -1,0 +1,3 @@
+type: via
+times: [0, 2, 1]
+positions: [0, 90, 0]
