@@ -11,6 +11,7 @@ endif()
 
 option(CFW_BUILD_TESTS "Build the doctest suite" ON)
 option(CFW_BUILD_BENCH "Build the benchmark program" ON)
+option(CFW_SANITIZE "Build everything (libcfw, plugins, cli, tests) with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/cfw, lib/libcfw.so, lib/cfw/plugins/*.so
@@ -42,6 +43,12 @@ find_package(CLI11 REQUIRED)
 include(cmake/CfwPlugin.cmake)
 
 add_compile_options(-Wall -Wextra)
+if(CFW_SANITIZE)
+  # Any UB report aborts (no recovery), so a test that triggers one fails; scripts/sanitize.sh.
+  set(cfw_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${cfw_sanitize_flags})
+  add_link_options(${cfw_sanitize_flags})
+endif()
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
