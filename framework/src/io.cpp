@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -33,20 +35,20 @@ void write_files_atomically(const std::vector<std::pair<std::string, std::string
     std::ofstream out(temporaries.back(), std::ios::binary | std::ios::trunc);
     if (!out) {
       discard();
-      throw Error(fmt::format("{}: cannot create output file", path));
+      throw InputError(fmt::format("{}: cannot create output file: {}", path, std::strerror(errno)));
     }
     out << contents;
     out.flush();
     if (!out) {
       out.close();
       discard();
-      throw Error(fmt::format("{}: error while writing output file", path));
+      throw InputError(fmt::format("{}: error while writing output file", path));
     }
   }
   for (std::size_t i = 0; i < files.size(); ++i)
     if (std::rename(temporaries[i].c_str(), files[i].first.c_str()) != 0) {
       discard();
-      throw Error(fmt::format("{}: cannot move the output file into place", files[i].first));
+      throw InputError(fmt::format("{}: cannot move the output file into place: {}", files[i].first, std::strerror(errno)));
     }
 }
 

@@ -11,7 +11,8 @@ namespace cfw {
 std::string read_text_file(const std::string& path, const char* what);
 
 // Writes `contents` to a temporary file beside `path` and renames it into place, so that a reader
-// sees the old file or the whole new one, never half of it. Throws Error naming the path.
+// sees the old file or the whole new one, never half of it. Throws InputError naming the path and
+// the system's reason (an output the user named that cannot be written: exit 2).
 void write_file_atomically(const std::string& path, const std::string& contents);
 
 // The same for several files: every temporary is written before any is renamed, so a failure
