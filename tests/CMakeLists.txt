@@ -92,3 +92,9 @@ target_link_libraries(test_direct PRIVATE cfw_test_main nlohmann_json::nlohmann_
 add_test(NAME direct COMMAND test_direct)
 add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_solver_ipopt
   cfw_solver_nlopt)
+
+# The command line at the terminal and for scripts (determinism, progress, help, describe, atomic outputs).
+add_executable(test_terminal test_terminal.cpp)
+target_link_libraries(test_terminal PRIVATE cfw_test_main nlohmann_json::nlohmann_json)
+add_test(NAME terminal COMMAND test_terminal)
+add_dependencies(test_terminal cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)

@@ -69,7 +69,8 @@ TEST_CASE("cli: the default job reproduces the paper and writes the documented J
   CHECK(json["solver"]["status"] == "converged");
   CHECK(json["solver"]["iterations"].get<int>() > 0);
   CHECK(json["solver"]["evaluations"].get<int>() > 0);
-  CHECK(json["solver"]["seconds"].get<double>() > 0);
+  CHECK(json["timings"]["solve_seconds"].get<double>() > 0);
+  CHECK(json["timings"]["setup_seconds"].get<double>() > 0);
   // Per-sample CSV: a header and 1001 rows of 1 + 6 * 10 columns.
   std::ifstream csv(dir / "csv" / "optimized.csv");
   std::string line, last;

@@ -1,6 +1,7 @@
 #include "bench.hpp"
 
 #include "plot.hpp"
+#include "progress.hpp"
 
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
@@ -640,31 +641,22 @@ JobResult from_json(const json& j) {
   return r;
 }
 
-// "[ 3/40] case  solver" on one line of a terminal, rewritten as jobs finish.
+// "cfw bench: 3/40 done, last case solver" on the progress line, redrawn as jobs finish.
 class Progress {
  public:
-  Progress(bool shown, std::size_t total) : shown_(shown), total_(total) {
-    if (!shown_) return;
-    std::fprintf(stderr, "cfw bench: 0/%zu done", total_);
-    std::fflush(stderr);
-    written_ = true;
-  }
-  ~Progress() {
-    if (shown_ && written_) std::fputs("\r\033[K", stderr);
+  Progress(bool wanted, std::size_t total) : line_(wanted), total_(total) {
+    line_.draw(fmt::format("cfw bench: 0/{} done", total_));
   }
   void done(const std::string& what) {
-    if (!shown_) return;
+    if (!line_.shown()) return;
     const std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
-    std::fprintf(stderr, "\r\033[Kcfw bench: %zu/%zu done, last %s", done_, total_, what.c_str());
-    std::fflush(stderr);
-    written_ = true;
+    line_.draw(fmt::format("cfw bench: {}/{} done, last {}", done_, total_, what));
   }
 
  private:
-  bool shown_;
+  ProgressLine line_;
   std::size_t total_, done_ = 0;
-  bool written_ = false;
   std::mutex mutex_;
 };
 
@@ -1221,7 +1213,7 @@ int run(const Settings& settings) {
   const int threads = settings.jobs > 0 ? settings.jobs : std::max(1, hardware / std::max(1, cluster.node_size()));
   std::string serialized;
   {
-    Progress progress(root && !settings.quiet && ::isatty(STDERR_FILENO), mine.size());
+    Progress progress(root && !settings.quiet, mine.size());
     json local = json::array();
     for (auto& [index, result] : run_jobs(plan, mine, threads, registry, progress))
       local.push_back({{"job", index}, {"result", to_json(result)}});

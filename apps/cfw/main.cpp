@@ -1,6 +1,7 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
 #include "plot.hpp"
+#include "progress.hpp"
 #include "report.hpp"
 
 #include <cfw/error.hpp>
@@ -12,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -110,7 +112,40 @@ void write_outputs(const OutputFiles& files, const std::string& csv_directory) {
   cfw::write_files_atomically(files);
 }
 
-int run_command(const InputOptions& input, const PlotOptions& plot, const std::string& model,
+// What cfw run shows on the terminal while the solver works (--quiet, --verbose).
+struct Display {
+  bool quiet = false, verbose = false;
+};
+
+bool has_option(const cfw::PluginInfo& info, const std::string& name) {
+  return std::any_of(info.options.begin(), info.options.end(), [&](const auto& o) { return o.name == name; });
+}
+
+// Runs the optimisation with, when --verbose, the solver's own log if it has one (a print_level
+// option: Ipopt's, on stdout, level 5 unless given) or else the kernel's trace of every objective
+// evaluation on stderr; otherwise the progress line (a terminal only, not with --quiet). The
+// request itself is reported unchanged: --verbose changes no output file.
+cfw::OptimizationResult optimize_with_display(const cfw::PluginRegistry& registry, cfw::OptimizationRequest request,
+                                              const Display& display) {
+  if (display.verbose) {
+    if (!has_option(registry.find(cfw::PluginKind::solver, request.solver).info, "print_level"))
+      request.on_evaluation = [](long evaluation, double value) {
+        std::fprintf(stderr, "evaluation %ld: objective %.17g\n", evaluation, value);
+      };
+    else if (std::none_of(request.solver_options.begin(), request.solver_options.end(),
+                          [](const auto& o) { return o.first == "print_level"; }))
+      request.solver_options.emplace_back("print_level", "5");
+    return cfw::optimize(registry, request);
+  }
+  cfw::ProgressLine progress(!display.quiet);
+  if (progress.shown())
+    request.on_evaluation = [&progress](long evaluation, double value) {
+      if (progress.due()) progress.draw(fmt::format("cfw run: {} evaluations, objective {:.6f}", evaluation, value));
+    };
+  return cfw::optimize(registry, request);
+}
+
+int run_command(const InputOptions& input, const PlotOptions& plot, const Display& display, const std::string& model,
                 const std::string& objective, const std::string& solver,
                 const std::vector<std::string>& model_options, const std::vector<std::string>& objective_options,
                 const std::vector<std::string>& solver_options, const std::string& evaluation) {
@@ -127,7 +162,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const std::s
   request.solver_options = assignments(solver_options, "--solver-opt");
   request.evaluation = cfw::parse_evaluation(evaluation, "--evaluation");
 
-  const cfw::OptimizationResult result = cfw::optimize(registry, request);
+  const cfw::OptimizationResult result = optimize_with_display(registry, request, display);
   if (!cfw::is_success(result.summary.status)) {
     std::fputs(result.summary.full().c_str(), stderr);
     std::fputs(fmt::format("error: solver {} did not converge ({}); best point found:\n  {}\nno output written\n",
@@ -200,6 +235,40 @@ int plugins_command(const std::vector<std::string>& plugin_path) {
   return exit_success;
 }
 
+int describe_command(const std::string& name, const std::vector<std::string>& plugin_path) {
+  const cfw::PluginRegistry registry(plugin_path);
+  const std::vector<cfw::PluginEntry> entries = registry.list_all();
+  std::string out;
+  std::vector<std::string> known;
+  for (const auto& entry : entries) {
+    if (entry.info.name == name) out += (out.empty() ? "" : "\n") + cfw::report::plugin_text(entry);
+    if (std::find(known.begin(), known.end(), entry.info.name) == known.end()) known.push_back(entry.info.name);
+  }
+  if (out.empty())
+    throw cfw::InputError(fmt::format("unknown plugin '{}'; known plugins: {} (searched {})", name,
+                                      known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", ")),
+                                      fmt::join(registry.directories(), ":")));
+  std::fputs(out.c_str(), stdout);
+  return exit_success;
+}
+
+// `cfw help COMMAND` prints what `cfw COMMAND --help` prints; `cfw help` what `cfw --help` does.
+int help_command(const CLI::App& app, const std::string& command) {
+  if (command.empty()) {
+    std::fputs(app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal).c_str(), stdout);
+    return exit_success;
+  }
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == command) {
+      std::fputs(sub->help(app.get_name()).c_str(), stdout);
+      return exit_success;
+    }
+    commands.push_back(sub->get_name());
+  }
+  throw cfw::InputError(fmt::format("unknown command '{}'; commands: {}", command, fmt::join(commands, ", ")));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,6 +295,12 @@ int main(int argc, char** argv) {
                   "finite-difference gradients (rms only; for comparison, see README Performance)")
       ->check(CLI::IsMember({"regressor", "direct"}));
   add_plot_options(*run, run_plot);
+  Display run_display;
+  CLI::Option* quiet = run->add_flag("--quiet", run_display.quiet, "no progress line on the terminal while solving");
+  run->add_flag("--verbose", run_display.verbose,
+                "show the solver's log (Ipopt: print_level 5 on stdout) or, for a solver without one, every "
+                "objective evaluation on stderr")
+      ->excludes(quiet);
 
   CLI::App* analyze = app.add_subcommand("analyze", "reactions of the robot as given, no optimisation");
   add_input_options(*analyze, analyze_input);
@@ -248,6 +323,15 @@ int main(int argc, char** argv) {
   CLI::App* plugins = app.add_subcommand("plugins", "list every plugin found, with its options");
   plugins->add_option("--plugin-path", plugins_path, "directory searched for plugins first (repeatable)");
 
+  std::string describe_name;
+  CLI::App* describe = app.add_subcommand("describe", "one plugin: kind, version, summary and every option");
+  describe->add_option("plugin", describe_name, "plugin name, e.g. ipopt")->required();
+  describe->add_option("--plugin-path", plugins_path, "directory searched for plugins first (repeatable)");
+
+  std::string help_topic;
+  CLI::App* help = app.add_subcommand("help", "the help of a command (the same as cfw COMMAND --help)");
+  help->add_option("command", help_topic, "a command, e.g. run");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -257,11 +341,13 @@ int main(int argc, char** argv) {
 
   try {
     if (*run)
-      return run_command(run_input, run_plot, model, objective, solver, model_options, objective_options,
+      return run_command(run_input, run_plot, run_display, model, objective, solver, model_options, objective_options,
                          solver_options, evaluation);
     if (*analyze) return analyze_command(analyze_input, analyze_plot);
     if (*plot) return plot_command(plot_csv, plot_output, plot_plot, plot_moment);
     if (*plugins) return plugins_command(plugins_path);
+    if (*describe) return describe_command(describe_name, plugins_path);
+    if (*help) return help_command(app, help_topic);
     if (*bench) return cfw::bench::run(bench_settings);
   } catch (const cfw::PluginError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -180,9 +180,10 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
         {"hessian_evaluations", s.evaluations.hessian},
         {"constraint_violation", s.constraint_violation},
         {"x", to_json(s.x)},
-        {"history", history},
-        {"seconds", s.seconds}}},
+        {"history", history}}},
       {"certificate", certificate_json(result.certificate)},
+      // The only fields that differ between two runs of the same command (README "Determinism").
+      {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
   return document.dump(2) + "\n";
 }
@@ -230,23 +231,25 @@ std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, cons
   return out;
 }
 
+std::string plugin_text(const PluginEntry& entry) {
+  const PluginInfo& info = entry.info;
+  std::string out =
+      fmt::format("{} {} {}\n  {}\n  file: {}\n", to_string(info.kind), info.name, info.version, info.summary, entry.file);
+  for (const auto& shadowed : entry.shadowed) out += fmt::format("  shadows: {}\n", shadowed);
+  for (const auto& option : info.options) {
+    out += fmt::format("  option {} ({}, default {}): {}", option.name, to_string(option.type),
+                       option.default_value.empty() ? "\"\"" : option.default_value, option.help);
+    if (!option.choices.empty()) out += fmt::format(" [{}]", fmt::join(option.choices, "|"));
+    out += "\n";
+  }
+  if (!info.native_option_prefix.empty())
+    out += fmt::format("  option {}.<name>: passed through to the back-end\n", info.native_option_prefix);
+  return out;
+}
+
 std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories) {
   std::string out = fmt::format("plugin search path: {}\n", fmt::join(directories, ":"));
-  for (const auto& entry : entries) {
-    const PluginInfo& info = entry.info;
-    out += fmt::format("\n{} {} {}\n  {}\n  file: {}\n", to_string(info.kind), info.name, info.version, info.summary,
-                       entry.file);
-    for (const auto& shadowed : entry.shadowed) out += fmt::format("  shadows: {}\n", shadowed);
-    for (const auto& option : info.options) {
-      out += fmt::format("  option {} ({}, default {}): {}", option.name, to_string(option.type),
-                         option.default_value.empty() ? "\"\"" : option.default_value, option.help);
-      if (!option.choices.empty()) out += fmt::format(" [{}]", fmt::join(option.choices, "|"));
-      out += "\n";
-    }
-    if (!info.native_option_prefix.empty())
-      out += fmt::format("  option {}.<name>: passed through to the back-end\n",
-                         info.native_option_prefix);
-  }
+  for (const auto& entry : entries) out += "\n" + plugin_text(entry);
   return out;
 }
 

@@ -21,6 +21,9 @@ std::string analysis_json(const Robot& robot, const Trajectory& trajectory, cons
 // plot.cpp reads this layout back (cfw plot): change both together.
 std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, const ReactionHistory& history);
 
+// One plugin: kind, name, version, summary, file, what it shadows, and every option with its type,
+// default, help and allowed values (cfw plugins lists these; cfw describe NAME prints one).
+std::string plugin_text(const PluginEntry& entry);
 std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories);
 
 }  // namespace cfw::report

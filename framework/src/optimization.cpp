@@ -1,3 +1,5 @@
+#include "observed_objective.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
@@ -92,7 +94,8 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const std::shared_ptr<Objective> evaluated =
       request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
   evaluated->prepare(reactions);
-  const Problem problem(parametrisation, *evaluated);
+  const ObservedObjective observed(*evaluated, request.on_evaluation);
+  const Problem problem(parametrisation, observed);
   result.setup_seconds = seconds_since(setup_start);
   result.variable_count = model_parametrisation.variable_count() + evaluated->auxiliary_count();
 
@@ -104,7 +107,9 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const double original = problem.objective(original_x);
   problem.reset_counts();
   const auto solve_start = std::chrono::steady_clock::now();
+  observed.observe(true);
   result.summary = solver->solve(problem);
+  observed.observe(false);
   result.summary.seconds = seconds_since(solve_start);
   result.summary.evaluations = problem.counts();
   if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm

@@ -9,6 +9,7 @@
 #include <cfw/solver.hpp>
 #include <cfw/trajectory.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct OptimizationRequest {
   std::string model, objective, solver;
   OptionAssignments model_options, objective_options, solver_options;
   Evaluation evaluation = Evaluation::regressor;  // see Evaluation (direct.cpp)
+  // Optional: called after each objective evaluation of the solve with the count so far and the
+  // value (cfw run's progress line and --verbose trace). The solver's thread calls it.
+  std::function<void(long evaluation, double value)> on_evaluation;
 };
 
 std::string to_string(Evaluation evaluation);
