@@ -100,3 +100,9 @@ add_executable(test_screening test_screening.cpp)
 target_link_libraries(test_screening PRIVATE cfw_test_main)
 add_test(NAME screening COMMAND test_screening)
 add_dependencies(test_screening cfw_model_sevenpoint cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)
+
+# The command line at the terminal and for scripts (determinism, progress, help, describe, atomic outputs).
+add_executable(test_terminal test_terminal.cpp)
+target_link_libraries(test_terminal PRIVATE cfw_test_main nlohmann_json::nlohmann_json)
+add_test(NAME terminal COMMAND test_terminal)
+add_dependencies(test_terminal cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)

@@ -1,3 +1,5 @@
+#include "observed_objective.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
@@ -108,8 +110,9 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // (which takes the Jacobian's pattern of the working set) exists.
   const Vector start = Problem::start_point(parametrisation, *evaluated, parametrisation.start);
   const bool screened = evaluated->update_working_set(start);
+  const ObservedObjective observed(*evaluated, request.on_evaluation);
   std::optional<Problem> problem;
-  problem.emplace(parametrisation, *evaluated);
+  problem.emplace(parametrisation, observed);
   result.setup_seconds = seconds_since(setup_start);
   result.variable_count = model_parametrisation.variable_count() + evaluated->auxiliary_count();
 
@@ -122,7 +125,9 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const auto solve_round = [&] {
     problem->reset_counts();
     const auto solve_start = std::chrono::steady_clock::now();
+    observed.observe(true);
     SolverSummary summary = solver->solve(*problem);
+    observed.observe(false);
     summary.seconds = seconds_since(solve_start);
     summary.evaluations = problem->counts();
     if (summary.x.size() != problem->variable_count()) {
@@ -147,7 +152,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
         settled = true;
         break;
       }
-      problem.emplace(parametrisation, *evaluated, Vector(result.summary.x.head(m)));
+      problem.emplace(parametrisation, observed, Vector(result.summary.x.head(m)));
       SolverSummary round = solve_round();
       round.initial_objective = initial;
       round.iterations += result.summary.iterations;
