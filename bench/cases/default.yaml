@@ -88,18 +88,33 @@ cases:
     objective: sum
     objective_options: {terms: "rms:1,torque:0.01"}
 
-  # Left out: max (one constraint per term and sample: one ipopt solve takes ~15 s at 1001
-  # samples on this machine) and harmonic (fast with ipopt and slsqp, but the set did not finish
-  # within 10 minutes with it included: some NLopt algorithm is slow on it; not yet found out).
-  # - name: puma-max
-  #   model: sevenpoint
-  #   model_options: {nonnegative: true}
-  #   objective: max
-  # - name: puma-harmonic
-  #   model: sevenpoint
-  #   model_options: {nonnegative: true}
-  #   objective: harmonic
-  #   objective_options: {form: epigraph}
+  - name: puma-harmonic
+    description: weighted amplitudes of the first three harmonics of the reactions (epigraph form)
+    model: sevenpoint
+    model_options: {nonnegative: true}
+    objective: harmonic
+    solver_options:
+      # Ipopt's default relaxation of the bounds (bound_relax_factor 1e-8) leaves the point 3e-6
+      # outside the mass bounds, over the bench's feasibility limit (1e-6); unrelaxed it is certified.
+      ipopt: {ipopt.bound_relax_factor: 0}
+      # MMA and CCSAQ solve a dual subproblem per iteration, by default to ftol_rel 1e-14 with up
+      # to 100000 evaluations that maxeval does not count: 500 evaluations took 55 s (CCSAQ) and
+      # over 120 s (MMA) here. A budget for the dual keeps them to about a second.
+      # Even so they, and COBYLA, end near the start (z 337-343 against 144.67): a small budget.
+      "nlopt:mma": {maxeval: 100, nlopt.dual_ftol_rel: 1e-10, nlopt.dual_maxeval: 2000}
+      "nlopt:ccsaq": {maxeval: 100, nlopt.dual_ftol_rel: 1e-10, nlopt.dual_maxeval: 2000}
+      "nlopt:cobyla": {maxeval: 100}
+  - name: puma-max
+    description: weighted peak reactions, screened epigraph (101 samples; the README has 10^3 to 10^5)
+    trajectory: inputs/cycloidal_101.yaml
+    model: sevenpoint
+    objective: max
+    solver_options:
+      ipopt: {mu_strategy: monotone, ipopt.mu_init: 1e-4}
+      # one dual variable per working-set row (~300): each MMA/CCSAQ evaluation costs ~10-30 ms
+      "nlopt:mma": {maxeval: 100, nlopt.dual_ftol_rel: 1e-10, nlopt.dual_maxeval: 200}
+      "nlopt:ccsaq": {maxeval: 100, nlopt.dual_ftol_rel: 1e-10, nlopt.dual_maxeval: 200}
+      "nlopt:cobyla": {maxeval: 100}
 
   # --- other models --------------------------------------------------------------------------
   - name: puma-eightpoint
