@@ -97,4 +97,6 @@ add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_
 add_executable(test_screening test_screening.cpp)
 target_link_libraries(test_screening PRIVATE cfw_test_main)
 add_test(NAME screening COMMAND test_screening)
-add_dependencies(test_screening cfw_model_sevenpoint cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)
+cfw_fixture_plugin(never_settles never_settles objective)
+add_dependencies(test_screening cfw_model_sevenpoint cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt
+  fixture_never_settles)

@@ -186,3 +186,15 @@ TEST_CASE("screening: the screened solve reaches the full epigraph's optimum wit
     CHECK(added_peak);
   }
 }
+
+TEST_CASE("screening: a working set still growing after 30 rounds ends the solve as iteration_limit") {
+  OptimizationRequest request = test::paper_request("sevenpoint", "never_settles", "nlopt");
+  request.solver_options = {{"algorithm", "slsqp"}};
+  const OptimizationResult r = optimize(PluginRegistry({std::string(CFW_FIXTURE_DIR) + "/never_settles"}), request);
+  INFO(r.summary.full());
+  CHECK(r.summary.status == SolverStatus::iteration_limit);
+  CHECK(r.summary.message.find("Screening: the working set still grew after 30 rounds.") != std::string::npos);
+  REQUIRE(r.summary.working_set_rows.size() == 30);
+  for (Index k = 0; k < 30; ++k) CHECK(r.summary.working_set_rows[k] == k + 1);
+  CHECK(r.optimized_objective == doctest::Approx(1).epsilon(1e-9));
+}

@@ -46,7 +46,8 @@ void check_capabilities(const Problem& problem, const SolverCapabilities& can, c
   if (equalities > 0 && !can.equalities) refuse(equalities, "equality constraints");
 }
 
-// A screened solve that has not settled by then is reported as not converged.
+// A screened solve whose working set still grows after this many rounds is reported as not
+// converged (iteration_limit).
 constexpr std::size_t kMaxScreeningRounds = 30;
 
 void add_counts(EvaluationCounts& to, const EvaluationCounts& from) {
@@ -142,11 +143,12 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
     result.summary.working_set_rows.push_back(problem->nonlinear_count());
     const Index m = problem->model_variable_count();
     bool settled = false;
-    while (is_success(result.summary.status) && result.summary.working_set_rows.size() < kMaxScreeningRounds) {
+    while (is_success(result.summary.status)) {
       if (!evaluated->update_working_set(result.summary.x)) {
         settled = true;
         break;
       }
+      if (result.summary.working_set_rows.size() == kMaxScreeningRounds) break;
       problem.emplace(parametrisation, *evaluated, Vector(result.summary.x.head(m)));
       SolverSummary round = solve_round();
       round.initial_objective = initial;
