@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -99,8 +100,9 @@ TEST_CASE("bad inputs: every row of the README's table is what cfw prints and re
 }
 
 TEST_CASE("bad inputs: every file in tests/bad_inputs has a row in the README's table") {
-  std::string commands;
+  std::string commands;  // every word of every command, "points=FILE" giving FILE too
   for (const Row& row : table_rows()) commands += " " + row.command + " ";
+  std::replace(commands.begin(), commands.end(), '=', ' ');
   for (const auto& entry : fs::directory_iterator(cfw::test::source_path("tests/bad_inputs"))) {
     const std::string name = entry.path().filename().string();
     INFO(name);
