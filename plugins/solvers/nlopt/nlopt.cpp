@@ -5,6 +5,7 @@
 
 #include <nlopt.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <exception>
@@ -20,10 +21,13 @@ namespace {
 
 const std::string kOwner = "solver nlopt";
 
-// A point counts as feasible for keeping it as the best one (and for accepting a round-off stop).
-constexpr double kFeasibilityTolerance = 1e-8;
+// A point counts as feasible (for keeping it as the best one, accepting NLopt's own point and a
+// round-off stop) when its violation (Problem::constraint_violation, absolute) is at most the
+// constraint_tol option; NLopt's row tolerances are that times max(1, |bound|), so such a point is
+// feasible to NLopt too.
 // NLopt has no infeasibility test: its ftol/xtol stops also fire at points that violate the
-// constraints, so a "converged" point violating them by more than this is reported as failed.
+// constraints, so a "converged" point violating them by more than this, or than constraint_tol
+// where that is larger, is reported as failed.
 constexpr double kInfeasibleViolation = 1e-6;
 
 struct AlgorithmChoice {
@@ -101,8 +105,10 @@ const char* result_message(nlopt::result result) {
 
 // State shared by the callbacks of one solve: evaluation count, best point and history.
 struct Run {
-  explicit Run(const cfw::Problem& problem) : problem(problem) {}
+  Run(const cfw::Problem& problem, double feasibility_tolerance)
+      : problem(problem), feasibility_tolerance(feasibility_tolerance) {}
   const cfw::Problem& problem;
+  double feasibility_tolerance;  // the constraint_tol option
   nlopt::opt* optimizer = nullptr;  // to stop NLopt when an evaluation throws or gives NaN
   long evaluations = 0;
   bool has_best = false;
@@ -115,10 +121,10 @@ struct Run {
   // Feasible beats infeasible; among feasible points the lower objective, among infeasible ones
   // the smaller violation. Only improvements enter the history.
   void consider(const cfw::VectorRef& x, double objective) {
-    const bool best_feasible = has_best && best_violation <= kFeasibilityTolerance;
+    const bool best_feasible = has_best && best_violation <= feasibility_tolerance;
     if (best_feasible && objective >= best_objective) return;  // spares the violation check
     const double violation = problem.constraint_violation(x);
-    const bool feasible = violation <= kFeasibilityTolerance;
+    const bool feasible = violation <= feasibility_tolerance;
     const bool better = !has_best || (feasible && (!best_feasible || objective < best_objective)) ||
                         (!feasible && !best_feasible && violation < best_violation);
     if (!better) return;
@@ -292,7 +298,7 @@ class NloptSolver : public cfw::Solver {
 
   cfw::SolverSummary solve(const cfw::Problem& problem) override {
     const cfw::Index n = problem.variable_count();
-    Run run(problem);
+    Run run(problem, constraint_tol_);
     RowBlock inequalities, equalities;
     inequalities.run = equalities.run = &run;
     split_rows(problem, inequalities, equalities);
@@ -317,14 +323,15 @@ class NloptSolver : public cfw::Solver {
         summary.x = Eigen::Map<const cfw::Vector>(x.data(), n);
         summary.objective = objective;
         const double violation = problem.constraint_violation(summary.x);
-        const bool best_feasible = run.has_best && run.best_violation <= kFeasibilityTolerance;
-        if (best_feasible && violation > kFeasibilityTolerance) {
+        const bool best_feasible = run.has_best && run.best_violation <= constraint_tol_;
+        if (best_feasible && violation > constraint_tol_) {
           // NLopt 2.7 may return its last point rather than its best (stevengj/nlopt#57); CCSA's
           // last points often lie just outside active constraints.
           keep_best(summary, run);
           summary.message += " NLopt's own point (objective " + format_number(objective) + ", violation " +
                              format_number(violation) + ") is replaced by the best feasible point evaluated.";
-        } else if (summary.status == cfw::SolverStatus::converged && violation > kInfeasibleViolation) {
+        } else if (summary.status == cfw::SolverStatus::converged &&
+                   violation > std::max(kInfeasibleViolation, constraint_tol_)) {
           summary.status = cfw::SolverStatus::failed;
           summary.message += " But the point violates the constraints by " + format_number(violation) +
                              ": the algorithm stalled or the problem is infeasible.";
@@ -332,7 +339,7 @@ class NloptSolver : public cfw::Solver {
       } catch (const nlopt::roundoff_limited&) {
         summary.backend_status = "NLOPT_ROUNDOFF_LIMITED";
         keep_best(summary, run);
-        const bool feasible = run.has_best && run.best_violation <= kFeasibilityTolerance;
+        const bool feasible = run.has_best && run.best_violation <= constraint_tol_;
         const bool moved = run.has_best && run.best_x != problem.start();
         if (feasible && moved) {
           summary.status = cfw::SolverStatus::acceptable;
