@@ -114,6 +114,12 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
                                          result.summary.x.size(), problem.variable_count());
     result.summary.x = problem.start();
   }
+  // The design at its tight auxiliary values (the smallest feasible ones: Objective::
+  // auxiliary_start), so that z is the design's true objective and the epigraph rows hold,
+  // whatever slack or violation the solver left in them; the certificate then judges the design.
+  const Index auxiliary = evaluated->auxiliary_count();
+  if (auxiliary > 0)
+    result.summary.x.tail(auxiliary) = evaluated->auxiliary_start(result.summary.x.head(problem.model_variable_count()));
   const Vector& x = result.summary.x;
   result.summary.constraint_violation = problem.constraint_violation(x);
   result.original_objective = original;

@@ -46,6 +46,9 @@ class Objective {
   virtual void prepare(const ReactionModel& reactions) = 0;
 
   // Auxiliary variables appended after the model's variables (bounds and start given here).
+  // auxiliary_start(model_x) must be the smallest feasible values at model_x (e.g. the true peaks,
+  // at least their lower bounds): the kernel evaluates every returned design there, so that
+  // value() is the design's objective and the point is feasible.
   virtual Index auxiliary_count() const { return 0; }
   virtual Vector auxiliary_lower() const { return {}; }
   virtual Vector auxiliary_upper() const { return {}; }
