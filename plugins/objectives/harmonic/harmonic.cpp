@@ -172,12 +172,16 @@ class HarmonicObjective final : public cfw::Objective {
     weights_ = Eigen::Map<const Vector>(weights.data(), static_cast<Index>(weights.size()));
   }
 
-  // Exactly a weighted sum of norms of affine maps of x (for either form: with form=epigraph the
-  // bounds t exceed the norms wherever the constraints hold).
+  // Exactly a weighted sum of norms of affine maps of x; with form=epigraph of max(|B_j y|, floor)
+  // (the bounds t are at least both wherever the constraints hold), the floor a constant block.
   std::vector<cfw::NormTerm> certificate_terms(const cfw::VectorRef&) const override {
     std::vector<cfw::NormTerm> terms;
-    for (Index j = 0; j < weights_.size(); ++j)
+    Matrix floor = Matrix::Zero(1, variables_ + 1);
+    floor(0, variables_) = floor_;
+    for (Index j = 0; j < weights_.size(); ++j) {
       terms.push_back({weights_[j], {maps_.middleRows(offsets_[j], offsets_[j + 1] - offsets_[j])}});
+      if (epigraph_) terms.back().blocks.push_back(floor);
+    }
     return terms;
   }
 
