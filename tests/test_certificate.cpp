@@ -2,10 +2,13 @@
 
 #include <cfw/certificate.hpp>
 #include <cfw/optimization.hpp>
+#include <cfw/reactions.hpp>
+#include <cfw/registry.hpp>
 
 #include <doctest/doctest.h>
 
 #include <limits>
+#include <numbers>
 
 using namespace cfw;
 
@@ -44,6 +47,37 @@ class DistanceObjective final : public Objective {
  private:
   std::vector<Vector> centres_;
   bool give_terms_;
+};
+
+// sum_k w_k |x - centre_k|: a sum of norms, whose minimum often sits where one vanishes (a kink).
+class DistanceSum final : public Objective {
+ public:
+  DistanceSum(std::vector<Vector> centres, std::vector<double> weights) : centres_(std::move(centres)), weights_(std::move(weights)) {}
+  void prepare(const ReactionModel&) override {}
+  double value(const VectorRef& x) const override {
+    double z = 0;
+    for (std::size_t k = 0; k < centres_.size(); ++k) z += weights_[k] * (x - centres_[k]).norm();
+    return z;
+  }
+  Vector gradient(const VectorRef& x) const override {
+    Vector g = Vector::Zero(x.size());
+    for (std::size_t k = 0; k < centres_.size(); ++k)
+      if ((x - centres_[k]).norm() > 0) g += weights_[k] * (x - centres_[k]) / (x - centres_[k]).norm();
+    return g;
+  }
+  std::vector<NormTerm> certificate_terms(const VectorRef& x) const override {
+    std::vector<NormTerm> terms;
+    for (std::size_t k = 0; k < centres_.size(); ++k) {
+      Matrix block(x.size(), x.size() + 1);
+      block << Matrix::Identity(x.size(), x.size()), -centres_[k];
+      terms.push_back({weights_[k], {block}});
+    }
+    return terms;
+  }
+
+ private:
+  std::vector<Vector> centres_;
+  std::vector<double> weights_;
 };
 
 Parametrisation box(const Vector& lower, const Vector& upper) {
@@ -130,4 +164,110 @@ TEST_CASE("certificate: a point stopped early is not certified, and its bound st
   INFO(early.certificate.describe());
   CHECK_FALSE(early.certificate.certified());
   CHECK(early.certificate.lower_bound <= 411.346535 * (1 + 1e-8));  // the certified optimum above
+}
+
+TEST_CASE("certificate: at a kink, where a norm of a sum vanishes, the subgradient in its ball gives the exact bound") {
+  // min 2 |x - a| + |x - b| + 0.5 |x - c|: at x = a the other two pull with 1 + 0.5 < 2, so the
+  // optimum is a itself, z = |a - b| + 0.5 |a - c|, and term 1's dual is any u with |u| <= 2.
+  const Vector a = Eigen::Vector3d(1, 0, 0), b = Eigen::Vector3d(0, 2, 0), c = Eigen::Vector3d(0, 0, -1);
+  const DistanceSum objective({a, b, c}, {2.0, 1.0, 0.5});
+  const double optimum = (a - b).norm() + 0.5 * (a - c).norm();
+  for (const double inf : {kInfinity, 5.0}) {  // unbounded, and a box that does not bind
+    const Problem problem(box(Vector::Constant(3, -inf), Vector::Constant(3, inf)), objective);
+    const Certificate at_kink = certify(problem, objective, a);
+    INFO(at_kink.describe());
+    REQUIRE(at_kink.available);
+    CHECK(at_kink.certified());
+    CHECK(at_kink.lower_bound == doctest::Approx(optimum).epsilon(1e-13));
+    CHECK(at_kink.stationarity < 1e-14);
+    // A solver's point near the kink: certified to about its distance from it.
+    const Vector near = a + Vector(Eigen::Vector3d(3e-9, -2e-9, 1e-9));
+    const Certificate c_near = certify(problem, objective, near);
+    INFO(c_near.describe());
+    CHECK(c_near.certified());
+    CHECK(c_near.lower_bound <= optimum * (1 + 1e-14));
+    // Away from it, the bound is weaker and never above the optimum.
+    for (const Vector& x : {Vector(Eigen::Vector3d(0.9, 0.1, 0)), Vector(Eigen::Vector3d(0, 0, 0)), Vector(b)}) {
+      const Certificate off = certify(problem, objective, x);
+      INFO(off.describe());
+      if (off.available) CHECK(off.lower_bound <= optimum * (1 + 1e-14));
+      CHECK_FALSE(off.certified());
+    }
+  }
+}
+
+namespace {
+
+class Factory final : public ObjectiveFactory {
+ public:
+  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
+    return PluginRegistry().create_objective(name, options);
+  }
+};
+
+Trajectory coarse_trajectory() {
+  return cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), 51);
+}
+
+}  // namespace
+
+TEST_CASE("certificate: auxiliary_start is the smallest feasible auxiliary point of every epigraph objective (the contract)") {
+  const Robot robot = default_robot();
+  const Regressor regressor(robot, coarse_trajectory());
+  const Parametrisation p = PluginRegistry().create_model("sevenpoint", {{"nonnegative", "true"}})->parametrise(robot);
+  const ReactionModel reactions(regressor, p);
+  const std::vector<std::pair<std::string, OptionAssignments>> objectives{
+      {"max", {}}, {"harmonic", {}}, {"sum", {{"terms", "rms:1,max:0.1,harmonic:0.1"}}}};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 2);
+  for (const auto& [name, options] : objectives) {
+    const auto objective = PluginRegistry().create_objective(name, options);
+    objective->use_factory(Factory());
+    objective->prepare(reactions);
+    const Problem problem(p, *objective);  // for the constraints' bounds
+    REQUIRE(objective->auxiliary_count() > 0);
+    for (int trial = 0; trial < 3; ++trial) {
+      // A random design (and the start, with amplitudes the floor may cut).
+      const Vector model_x = trial == 0 ? p.start : Vector(p.start.cwiseProduct(Vector::NullaryExpr(p.start.size(), [&] { return u(rng); })));
+      const Vector aux = objective->auxiliary_start(model_x);
+      Vector x(model_x.size() + aux.size());
+      x << model_x, aux;
+      INFO(name << ", trial " << trial);
+      // The objective's own rows and auxiliary bounds (the model's bounds are not its business).
+      const auto violation = [&](const Vector& point) {
+        const Vector c = objective->constraints(point);
+        return std::max({0.0, (c - problem.nonlinear_upper()).maxCoeff(),
+                         (objective->auxiliary_lower() - point.tail(aux.size())).maxCoeff()});
+      };
+      CHECK(violation(x) <= 1e-12 * std::max(1.0, aux.maxCoeff()));
+      // Each auxiliary value is tight: lowered by a relative 1e-9 it breaks a row or its bound.
+      for (Index j = 0; j < aux.size(); ++j) {
+        Vector lower = x;
+        lower[model_x.size() + j] -= 1e-9 * aux[j];
+        CHECK(violation(lower) > 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("certificate: on epigraph objectives the bound stays below the certified optimum at points that are not optimal") {
+  for (const std::string objective : {"harmonic", "max"}) {
+    OptimizationRequest request = test::paper_request("sevenpoint", objective, "ipopt");
+    request.trajectory = coarse_trajectory();
+    request.model_options = {{"nonnegative", "true"}};
+    const OptimizationResult optimum = optimize(PluginRegistry(), request);
+    INFO(objective << ": " << optimum.certificate.describe());
+    REQUIRE(optimum.certificate.certified());
+    const double z = optimum.optimized_objective;
+    // Stopped early (SLSQP after a few evaluations, its point then tightened by the kernel).
+    request.solver = "nlopt";
+    for (const char* evaluations : {"3", "10", "30"}) {
+      request.solver_options = {{"algorithm", "slsqp"}, {"maxeval", evaluations}, {"constraint_tol", "1e-4"}};
+      const OptimizationResult early = optimize(PluginRegistry(), request);
+      INFO(evaluations << " evaluations: z " << early.optimized_objective << ", " << early.certificate.describe());
+      CHECK(early.certificate.lower_bound <= z * (1 + 1e-9));
+      CHECK(early.optimized_objective >= z * (1 - 1e-9));
+      if (early.optimized_objective > z * (1 + 1e-4)) CHECK_FALSE(early.certificate.certified());
+    }
+  }
 }

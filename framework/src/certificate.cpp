@@ -1,11 +1,25 @@
-// The certificate: for an objective f(x) >= sum_k w_k max_j |M_kj [x; 1]| (equal at the point),
-// over the polyhedron of the problem's bounds and linear rows written as c^T x <= beta,
-//   min f  >=  sum_kj u_kj^T b_kj - sum_c nu_c beta_c
-// for any u, nu >= 0 with sum_j |u_kj| <= w_k and sum_kj B_kj^T u_kj + sum_c nu_c c = 0
-// (M = [B b]): weak duality. The dual point is built at the returned x: u from the unit
-// directions of the active norms, weights of the active blocks of a peak term and nu from a
-// non-negative least-squares fit of stationarity, then a least-norm correction of u that makes
-// the dual equality hold (solved with CHOLMOD), then a common scaling into the norm budgets.
+// The certificate. Why the bound is valid (weak duality): let f >= sum_k w_k max_j |M_kj y| on
+// the feasible set, y = [x; 1], M = [B b] (Objective::certificate_terms: for an epigraph form
+// the auxiliary bounds are at least the norms wherever its constraints hold, and a subset of a
+// peak's blocks still gives a minorant), and let the problem's bounds and linear rows be
+// c^T x <= beta. For any u_kj with sum_j |u_kj| <= w_k and nu >= 0, Cauchy-Schwarz gives, at
+// every feasible x,
+//   f(x) >= sum_kj u_kj^T (B_kj x + b_kj) = E^T x - sum_c nu_c c^T x + sum_kj u_kj^T b_kj,
+//   E = sum_kj B_kj^T u_kj + sum_c nu_c c,
+// and -nu_c c^T x >= -nu_c beta_c. Where E_i > 0 and x_i has a finite lower bound, E_i x_i >=
+// E_i lower_i (an upper bound where E_i < 0): so if every E_i left over is zero (up to round-off,
+// kRoundOff), min f >= sum u^T b - sum nu beta + sum_i E_i limit_i, whatever u and nu are: the
+// dual point only decides how good the bound is, never whether it holds. Scaling u, nu and E by
+// 1/s keeps all of this (it is homogeneous), which is how u is brought into its budgets. The
+// bound is of the objective's value, so the gap is taken against the value reported at x.
+//
+// The dual point is built at the returned x (and at polished copies of it: polish()), several
+// ways, the best bound counting: u from the unit directions of the active norms
+// (and weights of a peak's active blocks), any u in its budget for a term at a kink (a zero or
+// negligible norm, whose subdifferential is the whole ball), and nu, fitted to stationarity by
+// least squares; then a least-norm correction of u that makes the dual equality hold (solved
+// with CHOLMOD; tangential to the active directions, so that it costs only second order), then
+// the scaling into the norm budgets.
 #include <cfw/certificate.hpp>
 #include <cfw/error.hpp>
 
@@ -17,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace cfw {
 
@@ -64,10 +79,13 @@ Vector nonnegative_least_squares(const Matrix& K, const Vector& h) {
   return z;
 }
 
+// A block of the minorant that enters the dual point: an active sample of a peak, a norm, or a
+// block of a term at a kink.
 struct ActiveBlock {
   Index term;
   const Matrix* map;
   Vector direction;  // M y / |M y|, or zero where the norm is zero
+  enum Kind { single, peak, kink } kind;  // alpha = 1; alpha >= 0 of the term's peak; u free
 };
 
 // A constraint c^T x <= beta of the problem that holds with (near) equality at the point.
@@ -75,6 +93,307 @@ struct ActiveConstraint {
   Vector normal;
   double bound;
 };
+
+// Which blocks the dual point is built on (at_kink, active_block below); at a kink the term's
+// dual may be anything in its budget.
+struct Tolerances {
+  double activity, kink;
+};
+
+// A term is at a kink when its share of the objective is negligible (`share` of max(1, |z|)), and
+// a block of a term is active when within a relative `activity` of the term's peak.
+bool at_kink(double weight, double peak, double objective, double share) {
+  return weight * peak <= share * std::max(1.0, std::abs(objective));
+}
+bool active_block(double norm, double peak, double activity) { return norm >= peak - activity * peak; }
+
+// One dual point and its bound (see the comment at the top).
+struct DualPoint {
+  double bound = -std::numeric_limits<double>::infinity();
+  double residual = std::numeric_limits<double>::infinity();  // dual equality left, relative
+  double stationarity = 0, complementarity = 0;
+};
+
+// Dual residual left after the correction that still counts as round-off (relative).
+constexpr double kRoundOff = 1e-10;
+
+// The larger valid bound of two dual points (a point whose dual equality is not met is none).
+DualPoint better(const DualPoint& a, const DualPoint& b) {
+  const bool a_valid = a.residual <= kRoundOff, b_valid = b.residual <= kRoundOff;
+  if (a_valid != b_valid) return a_valid ? a : b;
+  if (!a_valid) return a.residual <= b.residual ? a : b;
+  return a.bound >= b.bound ? a : b;
+}
+
+// The stationarity fit at the point: sum_kj B_kj^T u_kj + sum_c nu_c c = 0 with
+//   u = w e (a term's single active block), u = alpha w e (alpha >= 0 summing to 1 over the
+//   active blocks of a peak), u = w v free (the blocks of a kink: any subgradient), nu >= 0,
+// by non-negative least squares after projecting out the free columns (which then take the
+// least-norm fit, in units of the term's weight: the most room in its budget); then the
+// least-norm correction of u that makes the dual equality hold (CHOLMOD), the rest of it onto
+// the multipliers of finite variable bounds, and the scaling into the budgets.
+DualPoint build_dual_point(const Problem& problem, const std::vector<NormTerm>& terms,
+                           const std::vector<std::vector<double>>& norms, const std::vector<ActiveConstraint>& active,
+                           const Vector& y, double objective, Tolerances tolerances) {
+  const Index m = problem.model_variable_count();
+  DualPoint point;
+  std::vector<ActiveBlock> blocks;
+  std::vector<Index> term_blocks(terms.size(), 0);
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
+    const double peak = *std::max_element(norms[k].begin(), norms[k].end());
+    const bool kink = at_kink(terms[k].weight, peak, objective, tolerances.kink);
+    const std::size_t first = blocks.size();
+    for (std::size_t j = 0; j < norms[k].size(); ++j) {
+      if (!active_block(norms[k][j], peak, tolerances.activity)) continue;
+      const Matrix& map = terms[k].blocks[j];
+      blocks.push_back({static_cast<Index>(k), &map,
+                        norms[k][j] > 0 ? Vector(map * y / norms[k][j]) : Vector::Zero(map.rows()),
+                        kink ? ActiveBlock::kink : ActiveBlock::peak});
+    }
+    term_blocks[k] = static_cast<Index>(blocks.size() - first);
+    if (term_blocks[k] == 1 && !kink) blocks.back().kind = ActiveBlock::single;
+  }
+  const auto weight = [&](const ActiveBlock& block) { return terms[static_cast<std::size_t>(block.term)].weight; };
+
+  // Unknowns: [alpha of peak blocks, nu] >= 0 (columns of K) and v of kink blocks (columns of F);
+  // rows: stationarity (m), then one sum-to-one row per peak term.
+  Vector fixed = Vector::Zero(m);
+  std::vector<Index> peak_blocks, kink_blocks, peak_terms;
+  Index free_count = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const ActiveBlock& block = blocks[b];
+    if (block.kind == ActiveBlock::single) fixed += weight(block) * (block.map->leftCols(m).transpose() * block.direction);
+    if (block.kind == ActiveBlock::peak) peak_blocks.push_back(static_cast<Index>(b));
+    if (block.kind == ActiveBlock::kink) kink_blocks.push_back(static_cast<Index>(b)), free_count += block.map->rows();
+  }
+  for (const Index b : peak_blocks)
+    if (peak_terms.empty() || peak_terms.back() != blocks[static_cast<std::size_t>(b)].term)
+      peak_terms.push_back(blocks[static_cast<std::size_t>(b)].term);
+  const Index rows = m + static_cast<Index>(peak_terms.size());
+  const Index unknowns = static_cast<Index>(peak_blocks.size() + active.size());
+  Matrix K = Matrix::Zero(rows, unknowns), F = Matrix::Zero(rows, free_count);
+  Vector h = Vector::Zero(rows);
+  h.head(m) = -fixed;
+  double scale = std::max(1.0, fixed.cwiseAbs().maxCoeff());
+  for (std::size_t f = 0; f < peak_blocks.size(); ++f) {
+    const ActiveBlock& block = blocks[static_cast<std::size_t>(peak_blocks[f])];
+    K.col(static_cast<Index>(f)).head(m) = weight(block) * (block.map->leftCols(m).transpose() * block.direction);
+    scale = std::max(scale, K.col(static_cast<Index>(f)).head(m).cwiseAbs().maxCoeff());
+  }
+  for (std::size_t a = 0; a < active.size(); ++a) K.col(static_cast<Index>(peak_blocks.size() + a)).head(m) = active[a].normal;
+  for (std::size_t p = 0; p < peak_terms.size(); ++p) {
+    h[m + static_cast<Index>(p)] = scale;  // sum of the term's alphas = 1, weighted like the rest
+    for (std::size_t f = 0; f < peak_blocks.size(); ++f)
+      if (blocks[static_cast<std::size_t>(peak_blocks[f])].term == peak_terms[p]) K(m + static_cast<Index>(p), static_cast<Index>(f)) = scale;
+  }
+  Index column = 0;
+  for (const Index b : kink_blocks) {
+    const ActiveBlock& block = blocks[static_cast<std::size_t>(b)];
+    F.block(0, column, m, block.map->rows()) = weight(block) * block.map->leftCols(m).transpose();
+    column += block.map->rows();
+  }
+  // min |K z + F v - h| over z >= 0, v free: v = F^+ (h - K z), and z from the projected problem.
+  Eigen::CompleteOrthogonalDecomposition<Matrix> free_fit;
+  Matrix K_projected = K;
+  Vector h_projected = h;
+  if (free_count > 0) {
+    free_fit.compute(F);
+    K_projected -= F * free_fit.solve(K);
+    h_projected -= F * free_fit.solve(h);
+  }
+  const Vector z = unknowns > 0 ? nonnegative_least_squares(K_projected, h_projected) : Vector();
+  const Vector v = free_count > 0 ? Vector(free_fit.solve(Vector(h - K * z))) : Vector();
+
+  // The dual point before correction, block by block.
+  Index dual_rows = 0;
+  for (const ActiveBlock& block : blocks) dual_rows += block.map->rows();
+  Vector base(dual_rows);
+  std::vector<double> block_scale(blocks.size());  // s_b: alpha w, or w at a kink
+  {
+    Index at = 0, free_at = 0;
+    std::size_t next_peak = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const ActiveBlock& block = blocks[b];
+      const Index n = block.map->rows();
+      if (block.kind == ActiveBlock::kink) {
+        base.segment(at, n) = weight(block) * v.segment(free_at, n);
+        block_scale[b] = weight(block);
+        free_at += n;
+      } else {
+        const double alpha = block.kind == ActiveBlock::peak ? z[static_cast<Index>(next_peak++)] : 1.0;
+        base.segment(at, n) = alpha * weight(block) * block.direction;
+        block_scale[b] = alpha * weight(block);
+      }
+      at += n;
+    }
+  }
+  // Bt = [B_b^T ...] (m x dual rows), sparse, and the corrections' weighted, tangential version.
+  const auto stacked = [&](bool tangent) {
+    std::vector<Eigen::Triplet<double>> entries;
+    Index offset = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const ActiveBlock& block = blocks[b];
+      const Index n = block.map->rows();
+      Matrix part = block.map->leftCols(m).transpose();  // m x n
+      if (tangent) {
+        // delta_b = s_b^2 T_b B_b zeta: T_b = I - e e^T keeps |u_b| = |alpha w e + delta_b| second
+        // order in delta_b, and s_b (the block's share of its budget) spreads it by room.
+        if (block.kind != ActiveBlock::kink) part -= (part * block.direction) * block.direction.transpose();
+        part *= block_scale[b];
+      }
+      for (Index r = 0; r < n; ++r)
+        for (Index i = 0; i < m; ++i)
+          if (part(i, r) != 0) entries.emplace_back(i, offset + r, part(i, r));
+      offset += n;
+    }
+    Eigen::SparseMatrix<double> result(m, dual_rows);
+    result.setFromTriplets(entries.begin(), entries.end());
+    return result;
+  };
+  const Eigen::SparseMatrix<double> Bt = stacked(false);
+  const Vector gradient = Bt * base;  // of the minorant at the point, for the chosen subgradient
+  Vector residual = gradient;
+  for (std::size_t a = 0; a < active.size(); ++a) {
+    const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
+    residual += nu * active[a].normal;
+    point.complementarity += nu * (active[a].bound - active[a].normal.dot(y.head(m)));
+  }
+  const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
+  point.stationarity = residual.cwiseAbs().maxCoeff() / relative_to;
+
+  // A least-norm correction delta with Bt delta = -residual: delta = G^T zeta, (G G^T) zeta =
+  // -residual, G = Bt (plain) or its tangential, weighted version (then delta = S G^T zeta).
+  // Empty when the system cannot be factorised.
+  const auto correction = [&](bool tangent) -> std::optional<Vector> {
+    const Eigen::SparseMatrix<double> G = tangent ? stacked(true) : Bt;
+    Eigen::SparseMatrix<double> normal = G * G.transpose();
+    // A tiny shift keeps CHOLMOD going where no block moves a variable; the residual check catches it.
+    const double shift = 1e-14 * std::max(1.0, normal.diagonal().cwiseAbs().maxCoeff());
+    for (Index i = 0; i < m; ++i) normal.coeffRef(i, i) += shift;
+    Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky(normal);  // small: no BLAS, no threads
+    if (cholesky.info() != Eigen::Success) return std::nullopt;
+    Vector delta = G.transpose() * Vector(cholesky.solve(Vector(-residual)));
+    if (tangent) {
+      Index at = 0;
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        delta.segment(at, blocks[b].map->rows()) *= block_scale[b];
+        at += blocks[b].map->rows();
+      }
+    }
+    return delta;
+  };
+  // The bound from u = base + delta: the dual equality's remainder goes to the multipliers of
+  // finite variable bounds, active or not (still dual feasible, at a cost of |e_i| |bound| in the
+  // bound: the rigorous-bound device of Neumaier and Shcherbina); then a common scaling into the
+  // norm budgets sum_j |u_kj| <= w_k (the dual equality is homogeneous).
+  const auto bound_with = [&](const Vector& delta) {
+    const Vector u = base + delta;
+    Vector equality = Bt * u;
+    for (std::size_t a = 0; a < active.size(); ++a) equality += z[static_cast<Index>(peak_blocks.size() + a)] * active[a].normal;
+    double dual = 0;
+    for (Index i = 0; i < m; ++i) {
+      const double e = equality[i];
+      const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
+      if (e == 0 || !std::isfinite(limit)) continue;
+      dual += e * limit;  // nu = |e| on x_i >= lower (e > 0) or on x_i <= upper (e < 0)
+      equality[i] = 0;
+    }
+    std::vector<double> used(terms.size(), 0.0);
+    Index at = 0;
+    for (const ActiveBlock& block : blocks) {
+      const auto part = u.segment(at, block.map->rows());
+      used[static_cast<std::size_t>(block.term)] += part.norm();
+      dual += part.dot(block.map->col(m));
+      at += block.map->rows();
+    }
+    for (std::size_t a = 0; a < active.size(); ++a) dual -= z[static_cast<Index>(peak_blocks.size() + a)] * active[a].bound;
+    double scale_down = 1;
+    for (std::size_t k = 0; k < terms.size(); ++k)
+      if (term_blocks[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
+    DualPoint result = point;
+    result.bound = dual / scale_down;
+    result.residual = equality.cwiseAbs().maxCoeff() / relative_to;
+    return result;
+  };
+  // Three valid bounds; the largest counts. A correction is needed where variables are unbounded,
+  // but through weakly moving directions it can cost more than the bounds do.
+  DualPoint best = bound_with(Vector::Zero(dual_rows));
+  for (const bool tangent : {true, false})
+    if (const std::optional<Vector> delta = correction(tangent)) best = better(best, bound_with(*delta));
+  return best;
+}
+
+// The norms of every block at y.
+std::vector<std::vector<double>> block_norms(const std::vector<NormTerm>& terms, const Vector& y) {
+  std::vector<std::vector<double>> norms(terms.size());
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    for (const Matrix& map : terms[k].blocks) norms[k].push_back((map * y).norm());
+  return norms;
+}
+
+// A solver's point can be accurate in z (to 1e-9) but not in x where the optimum is flat, and a
+// dual built from its gradient then loses more than the tolerance. So the dual is also built at
+// a polished point: Newton steps on the minorant with the active constraints and the kinks
+// (M y = 0) held as equalities. Where it lands does not matter to the bound's validity (the
+// dual only has to be feasible); it is skipped when a term has several active blocks (a peak).
+std::optional<Vector> polish(const std::vector<NormTerm>& terms, const std::vector<ActiveConstraint>& active,
+                             const Vector& start, double kink_share) {
+  const Index m = start.size() - 1;
+  Vector y = start;
+  for (int step = 0; step < 3; ++step) {
+    const std::vector<std::vector<double>> norms = block_norms(terms, y);
+    double objective = 0;
+    for (std::size_t k = 0; k < terms.size(); ++k)
+      if (!norms[k].empty()) objective += terms[k].weight * *std::max_element(norms[k].begin(), norms[k].end());
+    Vector gradient = Vector::Zero(m);
+    Matrix hessian = Matrix::Zero(m, m);
+    std::vector<Matrix> equalities;  // rows [c^T, residual]
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
+      const double peak = *std::max_element(norms[k].begin(), norms[k].end());
+      const bool kink = at_kink(terms[k].weight, peak, objective, kink_share);
+      std::vector<std::size_t> on;
+      for (std::size_t j = 0; j < norms[k].size(); ++j)
+        if (active_block(norms[k][j], peak, 1e-6)) on.push_back(j);
+      if (on.size() > 1) return std::nullopt;
+      const Matrix& map = terms[k].blocks[on[0]];
+      const auto B = map.leftCols(m);
+      if (kink) {
+        Matrix rows(map.rows(), m + 1);
+        rows << B, -(map * y);
+        equalities.push_back(rows);
+        continue;
+      }
+      const Vector e = map * y / peak;
+      const Matrix Be = B.transpose() * e;
+      gradient += terms[k].weight * Be;
+      hessian += terms[k].weight / peak * (B.transpose() * B - Be * Be.transpose());
+    }
+    for (const ActiveConstraint& a : active) {
+      Matrix row(1, m + 1);
+      row << a.normal.transpose(), a.bound - a.normal.dot(y.head(m));
+      equalities.push_back(row);
+    }
+    Index count = 0;
+    for (const Matrix& e : equalities) count += e.rows();
+    Matrix kkt = Matrix::Zero(m + count, m + count);
+    Vector rhs = Vector::Zero(m + count);
+    kkt.topLeftCorner(m, m) = hessian;
+    rhs.head(m) = -gradient;
+    Index at = m;
+    for (const Matrix& e : equalities) {
+      kkt.block(at, 0, e.rows(), m) = e.leftCols(m);
+      kkt.block(0, at, m, e.rows()) = e.leftCols(m).transpose();
+      rhs.segment(at, e.rows()) = e.col(m);
+      at += e.rows();
+    }
+    const Vector solution = kkt.completeOrthogonalDecomposition().solve(rhs);  // least norm: flat directions stay
+    if (!solution.allFinite()) return std::nullopt;
+    y.head(m) += solution.head(m);
+  }
+  return y;
+}
 
 }  // namespace
 
@@ -97,28 +416,13 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
     c.reason = "the objective gives no convex form to bound it with";
     return c;
   }
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    for (const Matrix& map : terms[k].blocks)
+      if (map.cols() != m + 1) throw Error(fmt::format("certificate term {} has a block of {} columns, expected {}", k, map.cols(), m + 1));
   Vector y(m + 1);
   y << x.head(m), 1.0;
-
-  // The active blocks of every term (those within a relative 1e-6 of its peak) and its value.
-  std::vector<ActiveBlock> blocks;
-  std::vector<Index> term_blocks(terms.size(), 0);
-  for (std::size_t k = 0; k < terms.size(); ++k) {
-    if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
-    std::vector<double> values;
-    for (const Matrix& map : terms[k].blocks) {
-      if (map.cols() != m + 1) throw Error(fmt::format("certificate term {} has a block of {} columns, expected {}", k, map.cols(), m + 1));
-      values.push_back((map * y).norm());
-    }
-    const double peak = *std::max_element(values.begin(), values.end());
-    c.objective += terms[k].weight * peak;
-    for (std::size_t j = 0; j < values.size(); ++j) {
-      if (values[j] < peak - 1e-6 * std::max(peak, 1e-300)) continue;
-      const Matrix& map = terms[k].blocks[j];
-      blocks.push_back({static_cast<Index>(k), &map, values[j] > 0 ? Vector(map * y / values[j]) : Vector::Zero(map.rows())});
-      ++term_blocks[k];
-    }
-  }
+  // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
+  c.objective = problem.objective(x);
 
   // Active bounds and linear rows, as c^T x <= beta.
   std::vector<ActiveConstraint> active;
@@ -136,129 +440,42 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
   }
   c.active_constraints = static_cast<Index>(active.size());
 
-  // Stationarity: sum_kj alpha_kj w_k B^T e_kj + sum_c nu_c c = 0, alpha >= 0 summing to 1 per
-  // term (fixed at 1 for a term with one active block), nu >= 0.
-  Vector fixed = Vector::Zero(m);
-  std::vector<Index> free_blocks;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    const Vector column = terms[static_cast<std::size_t>(blocks[b].term)].weight *
-                          (blocks[b].map->leftCols(m).transpose() * blocks[b].direction);
-    if (term_blocks[static_cast<std::size_t>(blocks[b].term)] == 1) fixed += column;
-    else free_blocks.push_back(static_cast<Index>(b));
-  }
-  std::vector<Index> peak_terms;  // terms with several active blocks: one sum-to-one row each
-  for (std::size_t k = 0; k < terms.size(); ++k)
-    if (term_blocks[k] > 1) peak_terms.push_back(static_cast<Index>(k));
-  const Index unknowns = static_cast<Index>(free_blocks.size() + active.size());
-  Matrix K = Matrix::Zero(m + static_cast<Index>(peak_terms.size()), unknowns);
-  Vector h = Vector::Zero(K.rows());
-  h.head(m) = -fixed;
-  double scale = std::max(1.0, fixed.cwiseAbs().maxCoeff());
-  for (std::size_t f = 0; f < free_blocks.size(); ++f) {
-    const ActiveBlock& block = blocks[static_cast<std::size_t>(free_blocks[f])];
-    K.col(static_cast<Index>(f)).head(m) =
-        terms[static_cast<std::size_t>(block.term)].weight * (block.map->leftCols(m).transpose() * block.direction);
-    scale = std::max(scale, K.col(static_cast<Index>(f)).head(m).cwiseAbs().maxCoeff());
-  }
-  for (std::size_t a = 0; a < active.size(); ++a) K.col(static_cast<Index>(free_blocks.size() + a)).head(m) = active[a].normal;
-  for (std::size_t p = 0; p < peak_terms.size(); ++p) {
-    h[m + static_cast<Index>(p)] = scale;  // sum of the term's alphas = 1, weighted like the rest
-    for (std::size_t f = 0; f < free_blocks.size(); ++f)
-      if (blocks[static_cast<std::size_t>(free_blocks[f])].term == peak_terms[p]) K(m + static_cast<Index>(p), static_cast<Index>(f)) = scale;
-  }
-  const Vector z = unknowns > 0 ? nonnegative_least_squares(K, h) : Vector();
-  Vector alpha = Vector::Ones(static_cast<Index>(blocks.size()));
-  for (std::size_t f = 0; f < free_blocks.size(); ++f) alpha[free_blocks[f]] = z[static_cast<Index>(f)];
-  Vector gradient = fixed, residual = fixed;
-  for (std::size_t f = 0; f < free_blocks.size(); ++f) gradient += z[static_cast<Index>(f)] * K.col(static_cast<Index>(f)).head(m);
-  residual = gradient;
-  for (std::size_t a = 0; a < active.size(); ++a) {
-    const double nu = z[static_cast<Index>(free_blocks.size() + a)];
-    residual += nu * active[a].normal;
-    c.complementarity += nu * (active[a].bound - active[a].normal.dot(x.head(m)));
-  }
-  c.stationarity = residual.cwiseAbs().maxCoeff() / std::max(1.0, gradient.cwiseAbs().maxCoeff());
-
-  // Dual point u_kj = alpha_kj w_k e_kj, corrected by the least-norm delta with
-  // sum B^T delta = -residual: delta = Bt^T zeta, (Bt Bt^T) zeta = -residual.
-  Index rows = 0;
-  for (const ActiveBlock& block : blocks) rows += block.map->rows();
-  std::vector<Eigen::Triplet<double>> entries;
-  Index offset = 0;
-  for (const ActiveBlock& block : blocks) {
-    for (Index r = 0; r < block.map->rows(); ++r)
-      for (Index i = 0; i < m; ++i)
-        if ((*block.map)(r, i) != 0) entries.emplace_back(i, offset + r, (*block.map)(r, i));
-    offset += block.map->rows();
-  }
-  Eigen::SparseMatrix<double> Bt(m, rows);
-  Bt.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SparseMatrix<double> normal = Bt * Bt.transpose();
-  // A tiny shift keeps CHOLMOD going where no block moves a variable; the check below catches it.
-  const double shift = 1e-14 * std::max(1.0, normal.diagonal().cwiseAbs().maxCoeff());
-  for (Index i = 0; i < m; ++i) normal.coeffRef(i, i) += shift;
-  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky(normal);  // small: no BLAS, no threads
-  if (cholesky.info() != Eigen::Success) {
-    c.reason = "the dual least-squares system could not be factorised";
-    return c;
-  }
-  // The bound from u = alpha w e + delta: the dual equality's remainder goes to the multipliers of
-  // finite variable bounds, active or not (still dual feasible, at a cost of |e_i| |bound| in the
-  // bound: the rigorous-bound device of Neumaier and Shcherbina); then a common scaling into the
-  // norm budgets sum_j |u_kj| <= w_k (the dual equality is homogeneous).
-  struct Bound {
-    double value = -std::numeric_limits<double>::infinity();
-    double residual = std::numeric_limits<double>::infinity();
+  // Every dual point gives a valid bound, so several are built and the best one counts: which
+  // samples of a peak are active and which small terms are kinks is a judgement at a point that
+  // is only near the optimum (a solver's tolerance, a peak between samples, an epigraph floor),
+  // and the point itself may be polished first. The KKT residuals reported are the point's own.
+  const auto best_at = [&](const Vector& point) {
+    const std::vector<std::vector<double>> norms = block_norms(terms, point);
+    DualPoint best;
+    std::vector<std::pair<Index, Index>> tried;  // (active blocks, kink terms): the choice grows with both tolerances
+    for (const double activity : {1e-6, 1e-5, 1e-4, 1e-3})
+      for (const double kink : {0.0, 1e-6, 1e-4}) {
+        std::pair<Index, Index> choice{0, 0};
+        for (std::size_t k = 0; k < terms.size(); ++k) {
+          if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
+          const double peak = *std::max_element(norms[k].begin(), norms[k].end());
+          choice.second += at_kink(terms[k].weight, peak, c.objective, kink);
+          for (const double norm : norms[k]) choice.first += active_block(norm, peak, activity);
+        }
+        if (std::find(tried.begin(), tried.end(), choice) != tried.end()) continue;
+        tried.push_back(choice);
+        best = better(best, build_dual_point(problem, terms, norms, active, point, c.objective, {activity, kink}));
+      }
+    return best;
   };
-  const auto bound_with = [&](const Vector& delta) {
-    Vector u(rows);
-    Index at = 0;
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const Index n = blocks[b].map->rows();
-      u.segment(at, n) = alpha[static_cast<Index>(b)] * terms[static_cast<std::size_t>(blocks[b].term)].weight *
-                             blocks[b].direction + delta.segment(at, n);
-      at += n;
-    }
-    Vector equality = Bt * u;
-    for (std::size_t a = 0; a < active.size(); ++a) equality += z[static_cast<Index>(free_blocks.size() + a)] * active[a].normal;
-    double dual = 0;
-    for (Index i = 0; i < m; ++i) {
-      const double e = equality[i];
-      const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
-      if (e == 0 || !std::isfinite(limit)) continue;
-      dual += e * limit;  // nu = |e| on x_i >= lower (e > 0) or on x_i <= upper (e < 0)
-      equality[i] = 0;
-    }
-    std::vector<double> used(terms.size(), 0.0);
-    at = 0;
-    for (const ActiveBlock& block : blocks) {
-      const auto part = u.segment(at, block.map->rows());
-      used[static_cast<std::size_t>(block.term)] += part.norm();
-      dual += part.dot(block.map->col(m));
-      at += block.map->rows();
-    }
-    for (std::size_t a = 0; a < active.size(); ++a) dual -= z[static_cast<Index>(free_blocks.size() + a)] * active[a].bound;
-    double scale_down = 1;
-    for (std::size_t k = 0; k < terms.size(); ++k)
-      if (term_blocks[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
-    return Bound{dual / scale_down, equality.cwiseAbs().maxCoeff() / std::max(1.0, gradient.cwiseAbs().maxCoeff())};
-  };
-  // Two valid bounds; the larger counts. The least-norm correction is needed where variables are
-  // unbounded, but through weakly moving directions it can cost more than the bounds do.
-  const Bound corrected = bound_with(Bt.transpose() * Vector(cholesky.solve(Vector(-residual))));
-  const Bound uncorrected = bound_with(Vector::Zero(rows));
-  constexpr double kRoundOff = 1e-10;
-  const Bound* best = nullptr;
-  for (const Bound* b : {&corrected, &uncorrected})
-    if (b->residual <= kRoundOff && (best == nullptr || b->value > best->value)) best = b;
-  c.dual_residual = std::min(corrected.residual, uncorrected.residual);
-  if (best == nullptr) {
+  const DualPoint at_point = best_at(y);
+  DualPoint best = at_point;
+  for (const double kink : {1e-6, 1e-4})
+    if (const std::optional<Vector> polished = polish(terms, active, y, kink)) best = better(best, best_at(*polished));
+  c.stationarity = at_point.stationarity;
+  c.complementarity = at_point.complementarity;
+  c.dual_residual = best.residual;
+  if (!(best.residual <= kRoundOff)) {
     c.reason = fmt::format("no dual-feasible point near this one (dual residual {:.1e}: some design direction moves "
                            "no reaction and no bound holds it)", c.dual_residual);
     return c;
   }
-  c.dual_residual = best->residual;
-  c.lower_bound = best->value;
+  c.lower_bound = best.bound;
   c.gap = (c.objective - c.lower_bound) / std::max(1.0, std::abs(c.objective));
   c.available = true;
   return c;

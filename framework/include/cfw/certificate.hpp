@@ -18,10 +18,11 @@ inline constexpr double kCertifiedGap = 1e-6;
 struct Certificate {
   bool available = false;  // the objective gave certificate_terms and the bound could be built
   std::string reason;      // why there is no bound, when not available
-  double objective = 0;    // the minorant at the point: the objective's value there
+  double objective = 0;    // the objective's value at the point (the kernel's: tight auxiliaries)
   double lower_bound = -std::numeric_limits<double>::infinity();
   double gap = std::numeric_limits<double>::infinity();  // (objective - lower_bound) / max(1, |objective|)
-  // KKT at the point, with multipliers fitted by non-negative least squares on the active set:
+  // KKT at the point, with multipliers fitted by non-negative least squares on the active set
+  // (and the subgradient chosen at kinks):
   double stationarity = 0;          // |gradient + constraint terms|_inf / max(1, |gradient|_inf)
   double complementarity = 0;       // sum of multiplier x slack over the active constraints
   double primal_infeasibility = 0;  // largest bound or constraint violation
