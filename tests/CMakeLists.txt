@@ -92,3 +92,11 @@ target_link_libraries(test_direct PRIVATE cfw_test_main nlohmann_json::nlohmann_
 add_test(NAME direct COMMAND test_direct)
 add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_solver_ipopt
   cfw_solver_nlopt)
+
+# The model x objective matrix on the PUMA: both solvers, the certificate, direct re-evaluation.
+add_executable(test_matrix test_matrix.cpp)
+target_link_libraries(test_matrix PRIVATE cfw_test_main)
+add_test(NAME matrix COMMAND test_matrix)
+add_dependencies(test_matrix cfw_model_sevenpoint cfw_model_eightpoint cfw_model_fourpoint cfw_model_cloud
+  cfw_model_counterweight cfw_objective_rms cfw_objective_torque cfw_objective_harmonic cfw_objective_max
+  cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
