@@ -143,7 +143,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   if (screened) {
     // Re-solve from the last point with the rows it violates added, until it violates none.
     // The reported point keeps the model variables solved for, with the auxiliaries the full
-    // problem gives them there (the true peaks for `max`): feasible for every row.
+    // problem gives them there (below: the true peaks for `max`), feasible for every row.
     const double initial = result.summary.initial_objective;
     result.summary.working_set_rows.push_back(problem->nonlinear_count());
     const Index m = problem->model_variable_count();
@@ -170,9 +170,14 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
       result.summary.message += fmt::format(" Screening: the working set still grew after {} rounds.",
                                             kMaxScreeningRounds);
     }
-    result.summary.x = Problem::start_point(parametrisation, *evaluated, result.summary.x.head(m));
   }
   if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm
+  // The design at its tight auxiliary values (the smallest feasible ones: Objective::
+  // auxiliary_start), so that z is the design's true objective and the epigraph rows hold,
+  // whatever slack or violation the solver left in them; the certificate then judges the design.
+  const Index auxiliary = evaluated->auxiliary_count();
+  if (auxiliary > 0)
+    result.summary.x.tail(auxiliary) = evaluated->auxiliary_start(result.summary.x.head(problem->model_variable_count()));
   const Vector& x = result.summary.x;
   result.summary.constraint_violation = problem->constraint_violation(x);
   result.original_objective = original;
