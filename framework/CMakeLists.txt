@@ -18,6 +18,7 @@ add_library(cfw SHARED
   src/regressor.cpp
   src/reactions.cpp
   src/interfaces.cpp
+  src/boundary.cpp
   src/problem.cpp
   src/optimization.cpp
   src/direct.cpp

@@ -13,6 +13,8 @@ OptionError::OptionError(const std::string& message) : InputError(message) {}
 OptionError::~OptionError() = default;
 PluginError::PluginError(const std::string& message) : Error(message) {}
 PluginError::~PluginError() = default;
+TimeLimitReached::TimeLimitReached(const std::string& message) : Error(message) {}
+TimeLimitReached::~TimeLimitReached() = default;
 
 namespace {
 std::size_t edit_distance(const std::string& a, const std::string& b) {

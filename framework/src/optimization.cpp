@@ -1,3 +1,4 @@
+#include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
@@ -60,7 +61,17 @@ MomentMode moment_mode_option(const OptionAssignments& objective_options, const 
   return mode;
 }
 
+// The solver was stopped by Problem past the time limit: report the best point evaluated.
+static void report_time_limit(SolverSummary& summary, const Problem& problem, double time_limit) {
+  summary.status = SolverStatus::time_limit;
+  summary.backend_status = "cfw_time_limit";
+  summary.message = fmt::format("stopped by cfw at the time limit of {} s: the best point evaluated (feasible first) is reported",
+                                time_limit);
+  summary.x = problem.best_point().size() > 0 ? problem.best_point() : problem.start();
+}
+
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
   const Robot& robot = request.robot;
   require_same_joints(request.trajectory, robot.source, robot.joint_count());
   // Load every plugin (and validate every option) before any computation.
@@ -68,22 +79,29 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const auto objective = registry.create_objective(request.objective, request.objective_options);
   const auto solver = registry.create_solver(request.solver, request.solver_options);
   if (request.evaluation == Evaluation::direct) check_direct_evaluation(registry, request);
+  const PluginEntry model_entry = registry.find(PluginKind::model, request.model);
+  const PluginEntry objective_entry = registry.find(PluginKind::objective, request.objective);
+  const std::string model_plugin = plugin_label(PluginKind::model, request.model, model_entry.file);
+  const std::string objective_plugin = plugin_label(PluginKind::objective, request.objective, objective_entry.file);
+  const std::string solver_plugin =
+      plugin_label(PluginKind::solver, request.solver, registry.find(PluginKind::solver, request.solver).file);
   const RegistryObjectives factory(registry);  // must outlive prepare()
-  objective->use_factory(factory);
+  call_plugin(objective_plugin, "use_factory", [&] { objective->use_factory(factory); });
 
   OptimizationResult result;
   std::string moment_default;
-  for (const OptionSpec& option : registry.find(PluginKind::objective, request.objective).info.options)
+  for (const OptionSpec& option : objective_entry.info.options)
     if (option.name == "moment") moment_default = option.default_value;
   result.moment_mode = moment_mode_option(request.objective_options, moment_default);
-  for (const OptionSpec& option : registry.find(PluginKind::model, request.model).info.options)
+  for (const OptionSpec& option : model_entry.info.options)
     if (option.name == "nonnegative")
       result.nonnegative_available = std::none_of(request.model_options.begin(), request.model_options.end(),
                                                   [](const auto& o) { return o.first == "nonnegative" && o.second == "true"; });
   const auto setup_start = std::chrono::steady_clock::now();
   const Regressor regressor(robot, request.trajectory);
-  const Parametrisation model_parametrisation = model->parametrise(robot);
-  validate(model_parametrisation);
+  const Parametrisation model_parametrisation =
+      call_plugin(model_plugin, "parametrise", [&] { return model->parametrise(robot); });
+  validate(model_parametrisation, model_plugin);
   const std::optional<Reduction> reduction =
       pin_insensitive_directions(model_parametrisation, ReactionModel(regressor, model_parametrisation));
   const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
@@ -91,35 +109,54 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead.
   const std::shared_ptr<Objective> evaluated =
       request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
-  evaluated->prepare(reactions);
-  const Problem problem(parametrisation, *evaluated);
+  call_plugin(objective_plugin, "prepare", [&] { evaluated->prepare(reactions); });
+  const Problem problem(parametrisation, *evaluated, objective_plugin);
   result.setup_seconds = seconds_since(setup_start);
-  result.variable_count = model_parametrisation.variable_count() + evaluated->auxiliary_count();
+  result.variable_count = model_parametrisation.variable_count() + problem.variable_count() - problem.model_variable_count();
 
-  check_capabilities(problem, solver->capabilities(), request.solver);
+  check_capabilities(problem, call_plugin(solver_plugin, "capabilities", [&] { return solver->capabilities(); }),
+                     request.solver);
   // The original design: the model's (equimomental) start with the objective's auxiliary start,
   // not projected onto the bounds as problem.start() is for the solvers.
-  Vector original_x(problem.variable_count());
-  original_x << parametrisation.start, evaluated->auxiliary_start(parametrisation.start);
+  const Vector original_x = problem.with_auxiliary_start(parametrisation.start);
   const double original = problem.objective(original_x);
   problem.reset_counts();
   const auto solve_start = std::chrono::steady_clock::now();
-  result.summary = solver->solve(problem);
+  if (request.time_limit > 0) {
+    // Solvers that keep to the limit stop by themselves and report; a little later (10 % of the
+    // limit, at most 0.5 s) cfw stops the others.
+    const auto seconds = [](double s) {
+      return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+    };
+    const auto limit = started + seconds(request.time_limit);
+    problem.set_time_limit(limit, limit + seconds(std::min(0.1 * request.time_limit, 0.5)));
+  }
+  try {
+    result.summary = call_plugin(solver_plugin, "solve", [&] { return solver->solve(problem); });
+  } catch (const TimeLimitReached&) {
+    result.summary = {};
+    result.summary.initial_objective = original;
+  }
+  problem.rethrow_fault();  // an objective's fault that the solver caught and did not pass on
+  const auto unlimited = std::chrono::steady_clock::time_point::max();
+  problem.set_time_limit(unlimited, unlimited);  // the results below are evaluated in full
+  if (problem.time_limit_reached()) report_time_limit(result.summary, problem, request.time_limit);
   result.summary.seconds = seconds_since(solve_start);
   result.summary.evaluations = problem.counts();
   if (result.summary.solver.empty()) result.summary.solver = request.solver;  // plugins may name their algorithm
-  if (result.summary.x.size() != problem.variable_count()) {
-    result.summary.status = SolverStatus::failed;
-    result.summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",
-                                         result.summary.x.size(), problem.variable_count());
-    result.summary.x = problem.start();
-  }
+  if (result.summary.x.size() != problem.variable_count())
+    throw PluginError(fmt::format("{}: solve returned a point of size {}, expected {}", solver_plugin,
+                                  result.summary.x.size(), problem.variable_count()));
+  for (Index i = 0; i < result.summary.x.size(); ++i)
+    if (!std::isfinite(result.summary.x[i]))
+      throw PluginError(fmt::format("{}: solve returned a point with a non-finite entry {} ({})", solver_plugin, i,
+                                    result.summary.x[i]));
   const Vector& x = result.summary.x;
   result.summary.constraint_violation = problem.constraint_violation(x);
   result.original_objective = original;
   result.optimized_objective = problem.objective(x);
   result.summary.objective = result.optimized_objective;
-  result.certificate = certify(problem, *evaluated, x);
+  result.certificate = call_plugin(objective_plugin, "certificate_terms", [&] { return certify(problem, *evaluated, x); });
 
   // Report the design in the model's own variables (undoing any pinning of flat directions).
   const Index reduced_count = problem.model_variable_count();
@@ -133,7 +170,11 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
     LinkDesign link;
     link.parameters = parameters.segment<10>(i * kLinkParameters);
     link.properties = mass_properties(link.parameters);
-    link.point_masses = model->point_masses(model_x, i);
+    link.point_masses = call_plugin(model_plugin, "point_masses", [&] { return model->point_masses(model_x, i); });
+    for (const PointMass& mass : link.point_masses)
+      if (!std::isfinite(mass.mass) || !mass.position.allFinite())
+        throw PluginError(fmt::format("{}: point_masses returned a non-finite mass or position for link {}",
+                                      model_plugin, i + 1));
     link.realizability = check_realizability(link.parameters);
     result.links.push_back(std::move(link));
   }

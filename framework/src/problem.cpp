@@ -1,10 +1,11 @@
+#include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/problem.hpp>
 
 #include <fmt/format.h>
 
 #include <algorithm>
-
+#include <cmath>
 #include <limits>
 
 namespace cfw {
@@ -26,24 +27,25 @@ void require_ordered(const Vector& lower, const Vector& upper, const std::vector
   }
 }
 // A plugin's result of the wrong size is the plugin's fault: PluginError.
-void check_size(const char* what, Index got, Index expected) {
-  if (got != expected) throw PluginError(fmt::format("{} has size {}, expected {}", what, got, expected));
+void check_size(const std::string& plugin, const char* what, Index got, Index expected) {
+  if (got != expected) throw PluginError(fmt::format("{}: {} has size {}, expected {}", plugin, what, got, expected));
 }
+std::string non_finite(double value) { return std::isnan(value) ? "NaN" : value > 0 ? "inf" : "-inf"; }
 double violation(const Vector& value, const Vector& lower, const Vector& upper) {
   if (value.size() == 0) return 0;
   return std::max({0.0, (lower - value).maxCoeff(), (value - upper).maxCoeff()});
 }
 }  // namespace
 
-void validate(const Parametrisation& p) {
+void validate(const Parametrisation& p, const std::string& model) {
   const Index nx = p.variable_count();
-  check_size("model lower bounds", p.lower.size(), nx);
-  check_size("model upper bounds", p.upper.size(), nx);
-  check_size("model start point", p.start.size(), nx);
-  check_size("model parameter offset", p.offset.size(), p.map.rows());
-  check_size("model linear constraint columns", p.linear.matrix.cols(), nx);
-  check_size("model linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
-  check_size("model linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
+  check_size(model, "parametrise: lower bounds", p.lower.size(), nx);
+  check_size(model, "parametrise: upper bounds", p.upper.size(), nx);
+  check_size(model, "parametrise: start point", p.start.size(), nx);
+  check_size(model, "parametrise: parameter offset", p.offset.size(), p.map.rows());
+  check_size(model, "parametrise: linear constraint columns", p.linear.matrix.cols(), nx);
+  check_size(model, "parametrise: linear constraint lower bounds", p.linear.lower.size(), p.linear.count());
+  check_size(model, "parametrise: linear constraint upper bounds", p.linear.upper.size(), p.linear.count());
   require_not_nan(p.lower, "variable lower bound");
   require_not_nan(p.upper, "variable upper bound");
   require_ordered(p.lower, p.upper, p.variable_names, "variable");
@@ -51,116 +53,265 @@ void validate(const Parametrisation& p) {
   require_not_nan(p.linear.upper, "linear constraint upper bound");
   if (!p.linear.matrix.allFinite()) throw InputError("linear constraint matrix has a non-finite entry");
   require_ordered(p.linear.lower, p.linear.upper, p.linear.names, "linear constraint");
-  if (!p.map.allFinite() || !p.offset.allFinite() || !p.start.allFinite())
-    throw PluginError("model map, offset or start point has a non-finite entry");
+  const auto require_finite = [&](const Matrix& m, const char* what) {
+    for (Index c = 0; c < m.cols(); ++c)
+      for (Index r = 0; r < m.rows(); ++r)
+        if (!std::isfinite(m(r, c)))
+          throw PluginError(fmt::format("{}: parametrise returned {} in the {} at entry ({}, {})", model,
+                                        non_finite(m(r, c)), what, r, c));
+  };
+  require_finite(p.map, "map");
+  require_finite(p.offset, "offset");
+  require_finite(p.start, "start point");
 }
 
-Problem::Problem(const Parametrisation& p, const Objective& objective) : objective_(objective) {
+// Every call into the objective: a fault (PluginError) is kept and rethrown by every later
+// evaluation; past the deadline nothing more is evaluated.
+template <class Body>
+auto Problem::evaluate(const char* call, Body&& body) const {
+  if (fault_) std::rethrow_exception(fault_);
+  if (deadline_ != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() >= deadline_) {
+    time_limit_reached_ = true;
+    throw TimeLimitReached(fmt::format("the time limit passed; {} was not called for its {}", objective_plugin_, call));
+  }
+  try {
+    return call_plugin(objective_plugin_, call, std::forward<Body>(body));
+  } catch (const PluginError&) {
+    fault_ = std::current_exception();
+    throw;
+  }
+}
+
+// A point from a solver with NaN or infinite entries is the solver's fault, not the objective's.
+void Problem::check_point(const VectorRef& x, const char* call) const {
+  if (x.size() != variable_count())
+    throw PluginError(fmt::format("{}: {} was asked for a point of size {}, expected {}: the solver's fault",
+                                  objective_plugin_, call, x.size(), variable_count()));
+  for (Index i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw PluginError(fmt::format("{}: {} was asked for a point with {} at entry {} (variable {}): the solver's "
+                                    "fault", objective_plugin_, call, non_finite(x[i]), i, variable_names_[i]));
+}
+
+// `rows` x `cols` expected, every entry finite. Rows count constraints or variables; columns are
+// variables.
+void Problem::check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const {
+  if (value.rows() != rows || value.cols() != cols)
+    throw PluginError(cols == 1 ? fmt::format("{}: {} returned {} entries, expected {}", objective_plugin_, call,
+                                              value.rows() * value.cols(), rows)
+                                : fmt::format("{}: {} returned a {}x{} matrix, expected {}x{}", objective_plugin_, call,
+                                              value.rows(), value.cols(), rows, cols));
+  for (Index c = 0; c < cols; ++c)
+    for (Index r = 0; r < rows; ++r) {
+      if (std::isfinite(value(r, c))) continue;
+      const std::string row = constraint_rows ? fmt::format("constraint {}", r) : "variable " + variable_names_[r];
+      throw PluginError(cols == 1 ? fmt::format("{}: {} returned {} at entry {} ({})", objective_plugin_, call,
+                                                non_finite(value(r, c)), r, row)
+                                  : fmt::format("{}: {} returned {} at entry ({}, {}) ({}, variable {})",
+                                                objective_plugin_, call, non_finite(value(r, c)), r, c, row,
+                                                variable_names_[c]));
+    }
+}
+
+Problem::Problem(const Parametrisation& p, const Objective& objective, std::string objective_plugin)
+    : objective_(objective), objective_plugin_(std::move(objective_plugin)) {
   validate(p);
   const Index nx = p.variable_count();
   model_variables_ = nx;
-  const Index na = objective.auxiliary_count();
-  check_size("objective auxiliary lower bounds", objective.auxiliary_lower().size(), na);
-  check_size("objective auxiliary upper bounds", objective.auxiliary_upper().size(), na);
+  const Index na = evaluate("auxiliary_count", [&] { return objective.auxiliary_count(); });
+  if (na < 0) throw PluginError(fmt::format("{}: auxiliary_count returned {}", objective_plugin_, na));
+  for (Index i = 0; i < nx + na; ++i)
+    variable_names_.push_back(i < nx && i < static_cast<Index>(p.variable_names.size())
+                                  ? p.variable_names[static_cast<std::size_t>(i)]
+                                  : i < nx ? fmt::format("{}", i) : fmt::format("auxiliary {}", i - nx));
+  const Vector aux_lower = evaluate("auxiliary_lower", [&] { return objective.auxiliary_lower(); });
+  const Vector aux_upper = evaluate("auxiliary_upper", [&] { return objective.auxiliary_upper(); });
+  check_size(objective_plugin_, "auxiliary_lower", aux_lower.size(), na);
+  check_size(objective_plugin_, "auxiliary_upper", aux_upper.size(), na);
+  if (aux_lower.hasNaN() || aux_upper.hasNaN())
+    throw PluginError(objective_plugin_ + ": auxiliary_lower or auxiliary_upper returned NaN");
 
   lower_.resize(nx + na);
   upper_.resize(nx + na);
-  lower_ << p.lower, objective.auxiliary_lower();
-  upper_ << p.upper, objective.auxiliary_upper();
-  require_not_nan(lower_, "variable lower bound");
-  require_not_nan(upper_, "variable upper bound");
-  require_ordered(lower_, upper_, {}, "variable");
+  lower_ << p.lower, aux_lower;
+  upper_ << p.upper, aux_upper;
+  require_ordered(lower_, upper_, variable_names_, "variable");
 
   linear_ = Matrix::Zero(p.linear.count(), nx + na);
   linear_.leftCols(nx) = p.linear.matrix;
   linear_lower_ = p.linear.lower;
   linear_upper_ = p.linear.upper;
 
-  const NonlinearConstraintBounds nonlinear = objective.constraint_bounds();
-  check_size("objective constraint upper bounds", nonlinear.upper.size(), nonlinear.count());
+  const NonlinearConstraintBounds nonlinear = evaluate("constraint_bounds", [&] { return objective.constraint_bounds(); });
+  check_size(objective_plugin_, "constraint_bounds: upper bounds", nonlinear.upper.size(), nonlinear.count());
+  if (nonlinear.lower.hasNaN() || nonlinear.upper.hasNaN())
+    throw PluginError(objective_plugin_ + ": constraint_bounds returned NaN");
   nonlinear_lower_ = nonlinear.lower;
   nonlinear_upper_ = nonlinear.upper;
   require_ordered(nonlinear_lower_, nonlinear_upper_, {}, "objective constraint");
 
   // Start from the model's equimomental point, projected onto the bounds (solvers such as
   // NLopt refuse a start outside them).
-  start_.resize(nx + na);
-  start_.head(nx) = p.start.cwiseMax(p.lower).cwiseMin(p.upper);
-  if (na > 0) {
-    const Vector aux = objective.auxiliary_start(start_.head(nx));
-    check_size("objective auxiliary start", aux.size(), na);
-    start_.tail(na) = aux;
-  }
-  if (!start_.allFinite()) throw PluginError("objective auxiliary start has a non-finite entry");
+  start_ = with_auxiliary_start(p.start.cwiseMax(p.lower).cwiseMin(p.upper));
   if (nonlinear_count() > 0) {
-    SparseRowMatrix pattern = objective.sparse_constraint_jacobian(start_);
-    pattern.makeCompressed();
+    const SparseRowMatrix pattern = evaluate("sparse_constraint_jacobian", [&] {
+      SparseRowMatrix j = objective.sparse_constraint_jacobian(start_);
+      j.makeCompressed();
+      check_finite("sparse_constraint_jacobian", j);
+      return j;
+    });
     jacobian_nonzeros_ = pattern.nonZeros();
     jacobian_rows_.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
     jacobian_columns_.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
   }
 }
 
+Vector Problem::with_auxiliary_start(const VectorRef& model_x) const {
+  check_size(objective_plugin_, "auxiliary_start argument", model_x.size(), model_variables_);
+  const Index na = variable_count() - model_variables_;
+  Vector x(variable_count());
+  x.head(model_variables_) = model_x;
+  if (na == 0) return x;
+  x.tail(na) = evaluate("auxiliary_start", [&] { return objective_.auxiliary_start(model_x); });
+  // Checked as a whole point: the auxiliary entries' names follow the model's.
+  const Vector aux = x.tail(na);
+  for (Index k = 0; k < na; ++k)
+    if (!std::isfinite(aux[k]))
+      throw PluginError(fmt::format("{}: auxiliary_start returned {} at entry {} (variable {})", objective_plugin_,
+                                    non_finite(aux[k]), k, variable_names_[model_variables_ + k]));
+  return x;
+}
+
+void Problem::set_time_limit(std::chrono::steady_clock::time_point limit, std::chrono::steady_clock::time_point stop) const {
+  limit_ = limit;
+  deadline_ = stop;
+}
+
+double Problem::seconds_left() const {
+  if (limit_ == std::chrono::steady_clock::time_point::max()) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, std::chrono::duration<double>(limit_ - std::chrono::steady_clock::now()).count());
+}
+
+void Problem::rethrow_fault() const {
+  if (fault_) std::rethrow_exception(fault_);
+}
+
+// Feasible beats infeasible; then the lower objective, or among infeasible points the smaller
+// violation. Only while a time limit is set: the point reported when it passes.
+void Problem::keep_if_best(const VectorRef& x, double value) const {
+  if (limit_ == std::chrono::steady_clock::time_point::max()) return;
+  const bool best_feasible = best_x_.size() > 0 && best_violation_ <= kFeasible;
+  if (best_feasible && value >= best_objective_) return;  // spares the violation
+  const double violation = constraint_violation(x);
+  const bool feasible = violation <= kFeasible;
+  if (best_x_.size() > 0 && !(feasible && (!best_feasible || value < best_objective_)) &&
+      !(!feasible && !best_feasible && violation < best_violation_))
+    return;
+  best_x_ = x;
+  best_objective_ = value;
+  best_violation_ = violation;
+}
+
 double Problem::objective(const VectorRef& x) const {
-  check_size("objective argument", x.size(), variable_count());
+  check_point(x, "value");
   ++counts_.objective;
-  return objective_.value(x);
+  const double value = evaluate("value", [&] {
+    const double v = objective_.value(x);
+    if (!std::isfinite(v)) throw PluginError(fmt::format("{}: value returned {}", objective_plugin_, non_finite(v)));
+    return v;
+  });
+  keep_if_best(x, value);
+  return value;
 }
 
 Vector Problem::gradient(const VectorRef& x) const {
-  check_size("gradient argument", x.size(), variable_count());
+  check_point(x, "gradient");
   ++counts_.gradient;
-  Vector g = objective_.gradient(x);
-  check_size("objective gradient", g.size(), variable_count());
-  return g;
+  return evaluate("gradient", [&] {
+    Vector g = objective_.gradient(x);
+    check_result("gradient", g, variable_count(), 1, false);
+    return g;
+  });
 }
 
 Matrix Problem::hessian(const VectorRef& x, double sigma, const VectorRef& multipliers) const {
-  check_size("hessian argument", x.size(), variable_count());
-  check_size("constraint multipliers", multipliers.size(), nonlinear_count());
+  check_point(x, "hessian");
+  check_size(objective_plugin_, "hessian: constraint multipliers", multipliers.size(), nonlinear_count());
   ++counts_.hessian;
-  Matrix h = sigma * objective_.hessian(x);
-  if (nonlinear_count() > 0) h += objective_.constraint_hessian(x, multipliers);
-  if (h.rows() != variable_count() || h.cols() != variable_count())
-    throw PluginError(fmt::format("objective Hessian is {}x{}, expected {}x{}", h.rows(), h.cols(),
-                                  variable_count(), variable_count()));
+  const Index n = variable_count();
+  Matrix h = sigma * evaluate("hessian", [&] {
+    Matrix f = objective_.hessian(x);
+    check_result("hessian", f, n, n, false);
+    return f;
+  });
+  if (nonlinear_count() > 0)
+    h += evaluate("constraint_hessian", [&] {
+      Matrix c = objective_.constraint_hessian(x, multipliers);
+      check_result("constraint_hessian", c, n, n, false);
+      return c;
+    });
   return h;
 }
 
+Vector Problem::constraint_values(const VectorRef& x) const {
+  return evaluate("constraints", [&] {
+    Vector c = objective_.constraints(x);
+    check_result("constraints", c, nonlinear_count(), 1, true);
+    return c;
+  });
+}
+
 Vector Problem::nonlinear(const VectorRef& x) const {
+  check_point(x, "constraints");
   ++counts_.constraints;
-  Vector c = objective_.constraints(x);
-  check_size("objective constraints", c.size(), nonlinear_count());
-  return c;
+  return constraint_values(x);
 }
 
 Matrix Problem::nonlinear_jacobian(const VectorRef& x) const {
+  check_point(x, "constraint_jacobian");
   ++counts_.jacobian;
-  Matrix j = objective_.constraint_jacobian(x);
-  check_size("objective constraint Jacobian rows", j.rows(), nonlinear_count());
-  check_size("objective constraint Jacobian columns", j.cols(), variable_count());
-  return j;
+  return evaluate("constraint_jacobian", [&] {
+    Matrix j = objective_.constraint_jacobian(x);
+    check_result("constraint_jacobian", j, nonlinear_count(), variable_count(), true);
+    return j;
+  });
 }
 
 SparseRowMatrix Problem::nonlinear_jacobian_sparse(const VectorRef& x) const {
+  check_point(x, "sparse_constraint_jacobian");
   ++counts_.jacobian;
-  SparseRowMatrix j = objective_.sparse_constraint_jacobian(x);
-  j.makeCompressed();
-  check_size("objective constraint Jacobian rows", j.rows(), nonlinear_count());
-  check_size("objective constraint Jacobian columns", j.cols(), variable_count());
-  const bool same = j.nonZeros() == jacobian_nonzeros_ &&
-                    std::equal(jacobian_rows_.begin(), jacobian_rows_.end(), j.outerIndexPtr()) &&
-                    std::equal(jacobian_columns_.begin(), jacobian_columns_.end(), j.innerIndexPtr());
-  if (!same)
-    throw PluginError(fmt::format("objective constraint Jacobian ({} stored entries here, {} at the start) changed "
-                                  "its sparsity pattern: it must not depend on x", j.nonZeros(), jacobian_nonzeros_));
-  return j;
+  return evaluate("sparse_constraint_jacobian", [&] {
+    SparseRowMatrix j = objective_.sparse_constraint_jacobian(x);
+    j.makeCompressed();
+    if (j.rows() != nonlinear_count() || j.cols() != variable_count())
+      throw PluginError(fmt::format("{}: sparse_constraint_jacobian returned a {}x{} matrix, expected {}x{}",
+                                    objective_plugin_, j.rows(), j.cols(), nonlinear_count(), variable_count()));
+    const bool same = j.nonZeros() == jacobian_nonzeros_ &&
+                      std::equal(jacobian_rows_.begin(), jacobian_rows_.end(), j.outerIndexPtr()) &&
+                      std::equal(jacobian_columns_.begin(), jacobian_columns_.end(), j.innerIndexPtr());
+    if (!same)
+      throw PluginError(fmt::format("{}: sparse_constraint_jacobian ({} stored entries here, {} at the start) changed "
+                                    "its sparsity pattern: it must not depend on x",
+                                    objective_plugin_, j.nonZeros(), jacobian_nonzeros_));
+    check_finite("sparse_constraint_jacobian", j);
+    return j;
+  });
+}
+
+void Problem::check_finite(const char* call, const SparseRowMatrix& jacobian) const {
+  for (Index r = 0; r < jacobian.outerSize(); ++r)
+    for (SparseRowMatrix::InnerIterator it(jacobian, r); it; ++it)
+      if (!std::isfinite(it.value()))
+        throw PluginError(fmt::format("{}: {} returned {} at entry ({}, {}) (constraint {}, variable {})",
+                                      objective_plugin_, call, non_finite(it.value()), r, it.col(), r,
+                                      variable_names_[it.col()]));
 }
 
 double Problem::constraint_violation(const VectorRef& x) const {
+  check_point(x, "constraints");
   double worst = violation(x, lower_, upper_);
   if (linear_count() > 0) worst = std::max(worst, violation(linear_ * x, linear_lower_, linear_upper_));
-  if (nonlinear_count() > 0) worst = std::max(worst, violation(objective_.constraints(x), nonlinear_lower_, nonlinear_upper_));
+  if (nonlinear_count() > 0) worst = std::max(worst, violation(constraint_values(x), nonlinear_lower_, nonlinear_upper_));
   return worst;
 }
 

@@ -154,6 +154,9 @@ std::shared_ptr<Interface> create(const std::vector<std::string>& directories, P
     throw;
   } catch (const std::exception& e) {
     throw PluginError(fmt::format("{} plugin '{}': construction failed: {}", to_string(kind), name, e.what()));
+  } catch (...) {
+    throw PluginError(fmt::format("{} plugin '{}': construction threw an exception not derived from std::exception",
+                                  to_string(kind), name));
   }
   return own(raw, plugin);
 }

@@ -35,6 +35,15 @@ class PluginError : public Error {
   ~PluginError() override;
 };
 
+// Thrown by Problem's evaluations once the time limit of a solve has passed: the kernel's stop
+// for solvers that do not keep to the limit themselves. Solver plugins let it through (as every
+// cfw::Error); the kernel then reports the best point evaluated (README.md, "Misbehaving plugins").
+class TimeLimitReached : public Error {
+ public:
+  explicit TimeLimitReached(const std::string& message);
+  ~TimeLimitReached() override;
+};
+
 // Suggests the closest of `candidates` to `word` ("" when none is close), for "did you mean".
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 

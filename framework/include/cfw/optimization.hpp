@@ -28,6 +28,10 @@ struct OptimizationRequest {
   std::string model, objective, solver;
   OptionAssignments model_options, objective_options, solver_options;
   Evaluation evaluation = Evaluation::regressor;  // see Evaluation (direct.cpp)
+  // Wall-clock seconds for set-up and solve (0 = none). The solver is given what is left
+  // (Problem::seconds_left); past it Problem's evaluations throw TimeLimitReached and the result
+  // is the best point evaluated, status time_limit (README.md, "Misbehaving plugins").
+  double time_limit = 0;
 };
 
 std::string to_string(Evaluation evaluation);
@@ -60,8 +64,9 @@ struct OptimizationResult {
   bool all_realizable() const;
 };
 
-// Throws InputError, OptionError or PluginError for set-up faults; a solver that does not
-// converge is reported in summary.status, not thrown.
+// Throws InputError, OptionError or PluginError for set-up faults and misbehaving plugins (each
+// call into a plugin goes through call_plugin or Problem, cfw/boundary.hpp); a solver that does
+// not converge or reaches the time limit is reported in summary.status, not thrown.
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request);
 
 // The moment mode named by an objective's `moment` option, or its declared default.

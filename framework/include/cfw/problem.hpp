@@ -1,6 +1,9 @@
 // The assembled optimisation problem: the one value type that every solver sees. It joins a
 // model's parametrisation and an objective, checks sizes and finiteness once, and counts
-// evaluations, so that plugins hold only their own mathematics.
+// evaluations, so that plugins hold only their own mathematics. It is also the kernel's boundary
+// with the objective (cfw/boundary.hpp): every call into it is made here, and whatever it throws,
+// a NaN or infinite entry and a result of the wrong size become a PluginError naming the objective,
+// the call and the entry (variable or constraint).
 //
 //   minimise f(x)  subject to  lower <= x <= upper,
 //                              linear_lower <= A x <= linear_upper,
@@ -11,6 +14,8 @@
 #include <cfw/objective.hpp>
 #include <cfw/types.hpp>
 
+#include <chrono>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -21,13 +26,16 @@ struct EvaluationCounts {
 };
 
 // Checks a model's parametrisation: sizes (PluginError), NaN, and bounds or constraint limits
-// with min > max (InputError naming the variable or constraint).
-void validate(const Parametrisation& parametrisation);
+// with min > max (InputError naming the variable or constraint). `model` (a plugin_label) starts
+// each message.
+void validate(const Parametrisation& parametrisation, const std::string& model = "model");
 
 class Problem {
  public:
-  // Throws InputError when bounds or constraints are inconsistent (min > max, NaN, sizes).
-  Problem(const Parametrisation& parametrisation, const Objective& objective);
+  // Throws InputError when bounds or constraints are inconsistent (min > max, NaN), PluginError
+  // for sizes. `objective_plugin` (a plugin_label) names the objective in error messages.
+  Problem(const Parametrisation& parametrisation, const Objective& objective,
+          std::string objective_plugin = "objective");
 
   Index variable_count() const { return lower_.size(); }
   Index model_variable_count() const { return model_variables_; }
@@ -55,11 +63,34 @@ class Problem {
   // objective's pattern changes); dense objectives give every entry.
   SparseRowMatrix nonlinear_jacobian_sparse(const VectorRef& x) const;
   Index nonlinear_jacobian_nonzeros() const { return jacobian_nonzeros_; }
+  // That pattern (compressed rows: nonlinear_count() + 1 row starts, then the column indices),
+  // for solvers that ask for the structure apart from the values.
+  const std::vector<int>& nonlinear_jacobian_row_starts() const { return jacobian_rows_; }
+  const std::vector<int>& nonlinear_jacobian_columns() const { return jacobian_columns_; }
 
   // Largest violation of any bound or constraint at x (0 when feasible).
   double constraint_violation(const VectorRef& x) const;
   EvaluationCounts counts() const { return counts_; }
   void reset_counts() const { counts_ = {}; }
+
+  // The model variables followed by the objective's auxiliary start at them.
+  Vector with_auxiliary_start(const VectorRef& model_x) const;
+
+  // The time limit of a solve. Solvers read seconds_left() (until `limit`) to stop by
+  // themselves; past `stop` (a little later, for solvers that do not) every evaluation throws
+  // TimeLimitReached. Meanwhile the best point evaluated is kept (best_point). Both
+  // time_point::max() lift the limit.
+  void set_time_limit(std::chrono::steady_clock::time_point limit, std::chrono::steady_clock::time_point stop) const;
+  double seconds_left() const;  // infinity without a limit
+  bool time_limit_reached() const { return time_limit_reached_; }
+  // Evaluated while a time limit was set: the feasible point (violation <= kFeasible) of lowest objective evaluated,
+  // or the least infeasible one when none was feasible; empty when nothing was evaluated.
+  const Vector& best_point() const { return best_x_; }
+  double best_objective() const { return best_objective_; }
+  static constexpr double kFeasible = 1e-6;
+  // Rethrows the first PluginError an evaluation raised (every later evaluation rethrows it
+  // too), so that a solver that catches it cannot hide it from the kernel.
+  void rethrow_fault() const;
 
  private:
   const Objective& objective_;
@@ -71,6 +102,23 @@ class Problem {
   Index jacobian_nonzeros_ = 0;
   std::vector<int> jacobian_rows_, jacobian_columns_;  // the pattern fixed at the start point
   mutable EvaluationCounts counts_;
+  // Appended after the members above, which solver plugins read through the inline accessors.
+  std::string objective_plugin_;
+  std::vector<std::string> variable_names_;  // the model's, then "auxiliary k"
+  mutable std::exception_ptr fault_;
+  mutable std::chrono::steady_clock::time_point limit_ = std::chrono::steady_clock::time_point::max();
+  mutable std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();  // stop
+  mutable bool time_limit_reached_ = false;
+  mutable Vector best_x_;
+  mutable double best_objective_ = 0, best_violation_ = 0;
+
+  template <class Body>
+  auto evaluate(const char* call, Body&& body) const;
+  void check_point(const VectorRef& x, const char* call) const;
+  void check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const;
+  void check_finite(const char* call, const SparseRowMatrix& jacobian) const;
+  void keep_if_best(const VectorRef& x, double value) const;
+  Vector constraint_values(const VectorRef& x) const;
 };
 
 }  // namespace cfw

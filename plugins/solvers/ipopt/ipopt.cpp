@@ -129,26 +129,29 @@ class ProblemAdapter : public Ipopt::TNLP {
   }
 
   bool eval_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number& obj_value) override {
-    obj_value = problem_.objective(point(x, n));
-    return true;
+    return guarded([&] { obj_value = problem_.objective(point(x, n)); });
   }
 
   bool eval_grad_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number* grad_f) override {
-    Eigen::Map<cfw::Vector>(grad_f, n) = problem_.gradient(point(x, n));
-    return true;
+    return guarded([&] { Eigen::Map<cfw::Vector>(grad_f, n) = problem_.gradient(point(x, n)); });
   }
 
   bool eval_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, Number* g) override {
-    Eigen::Map<cfw::Vector> values(g, m);
-    values.head(linear_rows()) = problem_.linear_matrix() * point(x, n);
-    if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.nonlinear(point(x, n));
-    return true;
+    return guarded([&] {
+      Eigen::Map<cfw::Vector> values(g, m);
+      values.head(linear_rows()) = problem_.linear_matrix() * point(x, n);
+      if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.nonlinear(point(x, n));
+    });
   }
 
-  bool eval_jac_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, IpoptIndex /*nele_jac*/,
+  bool eval_jac_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex /*m*/, IpoptIndex /*nele_jac*/,
                   IpoptIndex* iRow, IpoptIndex* jCol, Number* values) override {
     // Linear rows dense and row-major, then the nonlinear rows in the objective's sparse pattern
     // (fixed at the start point; epigraph objectives have one row per sample).
+    return guarded([&] { jacobian(n, x, iRow, jCol, values); });
+  }
+
+  void jacobian(IpoptIndex n, const Number* x, IpoptIndex* iRow, IpoptIndex* jCol, Number* values) {
     const IpoptIndex linear = linear_rows(), dense = n * linear;
     if (values == nullptr) {
       for (IpoptIndex r = 0, k = 0; r < linear; ++r)
@@ -156,24 +159,21 @@ class ProblemAdapter : public Ipopt::TNLP {
           iRow[k] = r;
           jCol[k] = c;
         }
-      if (nonlinear_rows() > 0) {
-        const cfw::SparseRowMatrix pattern = problem_.nonlinear_jacobian_sparse(problem_.start());
-        IpoptIndex k = dense;
-        for (IpoptIndex r = 0; r < pattern.outerSize(); ++r)
-          for (cfw::SparseRowMatrix::InnerIterator it(pattern, r); it; ++it, ++k) {
-            iRow[k] = linear + r;
-            jCol[k] = static_cast<IpoptIndex>(it.col());
-          }
-      }
-      return true;
+      // From the pattern Problem keeps: Ipopt 3.11 reads the structure even when this fails.
+      const std::vector<int>& starts = problem_.nonlinear_jacobian_row_starts();
+      const std::vector<int>& columns = problem_.nonlinear_jacobian_columns();
+      for (IpoptIndex r = 0; r < nonlinear_rows(); ++r)
+        for (int k = starts[r]; k < starts[r + 1]; ++k) {
+          iRow[dense + k] = linear + r;
+          jCol[dense + k] = columns[k];
+        }
+      return;
     }
     Eigen::Map<cfw::RowMatrix>(values, linear, n) = problem_.linear_matrix();
     if (nonlinear_rows() > 0) {
       const cfw::SparseRowMatrix jacobian = problem_.nonlinear_jacobian_sparse(point(x, n));
       std::copy(jacobian.valuePtr(), jacobian.valuePtr() + jacobian.nonZeros(), values + dense);
     }
-    (void)m;
-    return true;
   }
 
   bool eval_h(IpoptIndex n, const Number* x, bool /*new_x*/, Number obj_factor, IpoptIndex /*m*/,
@@ -189,11 +189,12 @@ class ProblemAdapter : public Ipopt::TNLP {
       return true;
     }
     // Linear rows have no curvature: only the nonlinear multipliers enter the Hessian.
-    const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_rows(), nonlinear_rows());
-    const cfw::Matrix hessian = problem_.hessian(point(x, n), obj_factor, multipliers);
-    for (IpoptIndex r = 0, k = 0; r < n; ++r)
-      for (IpoptIndex c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
-    return true;
+    return guarded([&] {
+      const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_rows(), nonlinear_rows());
+      const cfw::Matrix hessian = problem_.hessian(point(x, n), obj_factor, multipliers);
+      for (IpoptIndex r = 0, k = 0; r < n; ++r)
+        for (IpoptIndex c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
+    });
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, IpoptIndex iter, Number obj_value,
@@ -202,7 +203,9 @@ class ProblemAdapter : public Ipopt::TNLP {
                              IpoptIndex /*ls_trials*/, const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     history_.push_back({iter, obj_value, inf_pr});
-    return true;
+    // Ipopt 3.11 has no wall-clock limit (max_wall_time came with 3.14): stop here at cfw's.
+    if (problem_.seconds_left() <= 0) timed_out_ = true;
+    return !error_ && !timed_out_;
   }
 
   void finalize_solution(Ipopt::SolverReturn /*status*/, IpoptIndex n, const Number* x,
@@ -215,10 +218,28 @@ class ProblemAdapter : public Ipopt::TNLP {
   }
 
   bool finalized() const { return finalized_; }
+  bool timed_out() const { return timed_out_; }
+  // The first exception of an evaluation, or null.
+  const std::exception_ptr& error() const { return error_; }
   const cfw::Vector& solution() const { return solution_; }
   std::vector<cfw::IterationRecord>& history() { return history_; }
 
  private:
+  // Nothing may unwind through Ipopt: the first exception of an evaluation is kept (rethrown by
+  // solve() once Ipopt returns) and this and every later evaluation report failure, so that
+  // Ipopt gives up (intermediate_callback stops it at the next iteration at the latest).
+  template <class Body>
+  bool guarded(Body&& body) {
+    if (error_) return false;
+    try {
+      body();
+      return true;
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+
   static Eigen::Map<const cfw::Vector> point(const Number* x, IpoptIndex n) {
     return Eigen::Map<const cfw::Vector>(x, n);
   }
@@ -233,7 +254,8 @@ class ProblemAdapter : public Ipopt::TNLP {
   const cfw::Problem& problem_;
   const double lower_infinity_, upper_infinity_;
   cfw::Vector solution_;
-  bool finalized_ = false;
+  bool finalized_ = false, timed_out_ = false;
+  std::exception_ptr error_;
   std::vector<cfw::IterationRecord> history_;
 };
 
@@ -266,8 +288,8 @@ class IpoptSolver : public cfw::Solver {
 
   // Every option is checked against Ipopt's registry here, so that a bad one fails before solving.
   explicit IpoptSolver(const cfw::Options& options) : application_(new Ipopt::IpoptApplication()) {
-    // Exceptions from evaluations (cfw::Error for set-up faults) reach solve() instead of being
-    // flattened into NonIpopt_Exception_Thrown.
+    // Evaluations do not throw through Ipopt (ProblemAdapter::guarded); anything else that
+    // escapes Ipopt's own code reaches solve()'s handlers instead of NonIpopt_Exception_Thrown.
     application_->RethrowNonIpoptException(true);
     set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
     for (const auto& spec : info().options) set(spec.name, options.text(spec.name), spec.name);
@@ -320,7 +342,10 @@ class IpoptSolver : public cfw::Solver {
 
     try {
       summary.initial_objective = summary.objective = problem.objective(problem.start());
-      const StatusMeaning outcome = meaning(application_->OptimizeTNLP(owner));
+      StatusMeaning outcome = meaning(application_->OptimizeTNLP(owner));
+      if (adapter->error()) std::rethrow_exception(adapter->error());
+      if (adapter->timed_out())
+        outcome = {cfw::SolverStatus::time_limit, outcome.name, "Stopped at the time limit (--time-limit)."};
       summary.status = outcome.status;
       summary.backend_status = outcome.name;
       summary.message = outcome.message;

@@ -400,7 +400,8 @@ class NloptSolver : public cfw::Solver {
       add(true, r, problem.nonlinear_lower()[r], problem.nonlinear_upper()[r]);
   }
 
-  void stopping(nlopt::opt& optimizer) const {
+  // `maxtime`: the option, or cfw's time limit (Problem::seconds_left) when that is sooner.
+  void stopping(nlopt::opt& optimizer, double maxtime) const {
     // COBYLA often evaluates the same objective value twice in a row, which passes any ftol test
     // far from the optimum; its own trust radius (xtol_rel) is the reliable stop.
     const bool use_ftol = ftol_given_ || optimizer.get_algorithm() != nlopt::LN_COBYLA;
@@ -408,7 +409,7 @@ class NloptSolver : public cfw::Solver {
     optimizer.set_ftol_abs(use_ftol ? ftol_abs_ : 0.0);
     optimizer.set_xtol_rel(xtol_rel_);
     optimizer.set_maxeval(maxeval_);
-    optimizer.set_maxtime(maxtime_);
+    optimizer.set_maxtime(maxtime);
   }
 
   void configure(nlopt::opt& optimizer, const cfw::Problem& problem, Run& run, RowBlock& inequalities,
@@ -421,10 +422,15 @@ class NloptSolver : public cfw::Solver {
       optimizer.add_inequality_mconstraint(constraint_callback, &inequalities, inequalities.tolerances);
     if (!equalities.rows.empty())
       optimizer.add_equality_mconstraint(constraint_callback, &equalities, equalities.tolerances);
-    stopping(optimizer);
+    const double left = problem.seconds_left();
+    // NLopt's 0 means no limit: a limit already passed becomes the smallest positive one.
+    const double maxtime = std::isinf(left) ? maxtime_
+                           : maxtime_ > 0   ? std::min(maxtime_, std::max(left, 1e-9))
+                                            : std::max(left, 1e-9);
+    stopping(optimizer, maxtime);
     if (algorithm_.algorithm == nlopt::AUGLAG) {
       nlopt::opt local(local_algorithm_.algorithm, static_cast<unsigned>(n));
-      stopping(local);
+      stopping(local, maxtime);
       optimizer.set_local_optimizer(local);
     }
     for (const auto& [name, value] : native_) optimizer.set_param(name.c_str(), value);
