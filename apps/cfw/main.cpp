@@ -3,6 +3,7 @@
 #include "plot.hpp"
 #include "report.hpp"
 
+#include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/optimization.hpp>
@@ -27,6 +28,9 @@ enum ExitCode : int {
   exit_not_converged = 4,
   exit_plot_error = 5,  // gnuplot not found or failed, or the figures could not be put in place
 };
+
+// A plugin call still running this long after --time-limit will not return: the watchdog ends cfw.
+constexpr double kWatchdogGrace = 2.0;
 
 struct InputOptions {
   std::string robot, trajectory, output, csv_directory, urdf_output;
@@ -113,7 +117,7 @@ void write_outputs(const OutputFiles& files, const std::string& csv_directory) {
 int run_command(const InputOptions& input, const PlotOptions& plot, const std::string& model,
                 const std::string& objective, const std::string& solver,
                 const std::vector<std::string>& model_options, const std::vector<std::string>& objective_options,
-                const std::vector<std::string>& solver_options, const std::string& evaluation) {
+                const std::vector<std::string>& solver_options, const std::string& evaluation, double time_limit) {
   const std::optional<cfw::plot::Options> figure_request = requested_figures(plot);
   const cfw::PluginRegistry registry(input.plugin_path);
   cfw::OptimizationRequest request;
@@ -126,12 +130,23 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const std::s
   request.objective_options = assignments(objective_options, "--objective-opt");
   request.solver_options = assignments(solver_options, "--solver-opt");
   request.evaluation = cfw::parse_evaluation(evaluation, "--evaluation");
+  request.time_limit = time_limit;
 
+  std::optional<cfw::Watchdog> watchdog;  // disarmed before any output is written
+  if (time_limit > 0)
+    watchdog.emplace(time_limit + kWatchdogGrace, exit_plugin_error,
+                     fmt::format("--time-limit {} s passed {} s ago and a plugin call has not returned", time_limit,
+                                 kWatchdogGrace));
   const cfw::OptimizationResult result = cfw::optimize(registry, request);
+  watchdog.reset();
   if (!cfw::is_success(result.summary.status)) {
     std::fputs(result.summary.full().c_str(), stderr);
-    std::fputs(fmt::format("error: solver {} did not converge ({}); best point found:\n  {}\nno output written\n",
-                           solver, cfw::to_string(result.summary.status),
+    const std::string what = result.summary.status == cfw::SolverStatus::time_limit
+                                 ? fmt::format("solver {} reached the time limit of {} s", solver, time_limit)
+                                 : fmt::format("solver {} did not converge ({})", solver,
+                                               cfw::to_string(result.summary.status));
+    std::fputs(fmt::format("error: {}; best point found (objective {:.10g}):\n  {}\nno output written\n", what,
+                           result.summary.objective,
                            fmt::join(result.summary.x.data(), result.summary.x.data() + result.summary.x.size(), " "))
                    .c_str(),
                stderr);
@@ -211,6 +226,7 @@ int main(int argc, char** argv) {
   PlotOptions run_plot, analyze_plot, plot_plot;
   std::string plot_csv, plot_output, plot_moment = "full";
   std::string model, objective, solver, evaluation = "regressor";
+  double time_limit = 0;
   std::vector<std::string> model_options, objective_options, solver_options, plugins_path;
 
   CLI::App* run = app.add_subcommand("run", "optimise the link mass distribution and report original vs optimized");
@@ -225,6 +241,10 @@ int main(int argc, char** argv) {
                   "regressor (default) or direct: Newton-Euler over all samples at every evaluation, "
                   "finite-difference gradients (rms only; for comparison, see README Performance)")
       ->check(CLI::IsMember({"regressor", "direct"}));
+  run->add_option("--time-limit", time_limit,
+                  "wall-clock seconds for the optimisation; then the best point is reported (exit 4), and a plugin "
+                  "call still running 2 s later ends cfw (exit 3)")
+      ->check(CLI::PositiveNumber);
   add_plot_options(*run, run_plot);
 
   CLI::App* analyze = app.add_subcommand("analyze", "reactions of the robot as given, no optimisation");
@@ -258,7 +278,7 @@ int main(int argc, char** argv) {
   try {
     if (*run)
       return run_command(run_input, run_plot, model, objective, solver, model_options, objective_options,
-                         solver_options, evaluation);
+                         solver_options, evaluation, time_limit);
     if (*analyze) return analyze_command(analyze_input, analyze_plot);
     if (*plot) return plot_command(plot_csv, plot_output, plot_plot, plot_moment);
     if (*plugins) return plugins_command(plugins_path);
