@@ -92,3 +92,13 @@ target_link_libraries(test_direct PRIVATE cfw_test_main nlohmann_json::nlohmann_
 add_test(NAME direct COMMAND test_direct)
 add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_solver_ipopt
   cfw_solver_nlopt)
+
+# Plugins that misbehave on request (fixtures/faults.hpp), and the kernel's answers to them.
+cfw_fixture_plugin(faulty_model faults model)
+cfw_fixture_plugin(faulty_objective faults objective)
+cfw_fixture_plugin(faulty_solver faults solver)
+add_executable(test_faults test_faults.cpp)
+target_link_libraries(test_faults PRIVATE cfw_test_main)
+add_test(NAME faults COMMAND test_faults)
+add_dependencies(test_faults cfw_cli fixture_faulty_model fixture_faulty_objective fixture_faulty_solver
+  cfw_model_sevenpoint cfw_objective_rms cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)
