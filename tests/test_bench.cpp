@@ -322,6 +322,11 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
     CHECK(missing.output.find((dir / "missing.yaml").string() + ": cannot open case file") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "out.json"));
   }
+  SUBCASE("time limit") {
+    refused(one_case + "    time_limit: 0\n", "", 2, bad + ":5: cases[0].time_limit: expected a number of seconds > 0, got '0'");
+    refused(one_case + "    time_limit: soon\n", "", 2,
+            bad + ":5: cases[0].time_limit: expected a number of seconds > 0, got 'soon'");
+  }
   SUBCASE("repetitions and tolerance") {
     refused("repetitions: 0\n" + one_case, "", 2, bad + ":1: repetitions: expected a whole number of at least 1, got '0'");
     refused("repetitions: many\n" + one_case, "", 2, bad + ":1: repetitions: expected a whole number of at least 1, got 'many'");
@@ -374,5 +379,30 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
     refused("cases:\n  - name: a\n    model: sevenpoint\n    model_options: {mass_min_factor: 6}\n    objective: rms\n",
             "--solvers ipopt", 2, bad + ":2: cases[0] (a), solver ipopt: linear constraint 0 (link1 total mass");
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench: a case's time_limit stops a solver that ignores it: status time_limit, not solved") {
+  const fs::path dir = test::fresh_directory("bench_time_limit");
+  test::write_file(dir / "limit.yaml", R"(solvers: [faulty]
+cases:
+  - name: slow
+    model: faulty
+    objective: rms
+    time_limit: 0.3
+    solver_options:
+      faulty: {fault: ignore_limit}
+)");
+  const test::CommandResult r = test::run_cli("bench " + quoted(dir / "limit.yaml") + " --repetitions 1 --plugin-path " +
+                                              quoted(fs::path(CFW_FIXTURE_DIR) / "faults") + " --output " +
+                                              quoted(dir / "out.json"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json json = test::read_json(dir / "out.json");
+  REQUIRE(json["results"].size() == 1);
+  CHECK(json["results"][0]["status"] == "time_limit");
+  CHECK(json["results"][0]["backend_status"] == "cfw_time_limit");
+  CHECK(json["results"][0]["solved"] == false);
+  CHECK(json["results"][0]["objective"].get<double>() < json["cases"][0]["original_objective"].get<double>());
   fs::remove_all(dir);
 }

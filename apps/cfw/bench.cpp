@@ -408,7 +408,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
     const std::string field = fmt::format("cases[{}]", i);
     check_keys(s, node, field,
                {"name", "description", "robot", "trajectory", "model", "model_options", "objective",
-                "objective_options", "solver_options", "evaluation"});
+                "objective_options", "solver_options", "evaluation", "time_limit"});
     Case c;
     c.where = s.at(node, field);
     const YAML::Node name = required(s, node, field, "name");
@@ -466,6 +466,18 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
       } catch (const OptionError& e) {
         throw OptionError(fmt::format("{}: {}", where, e.what()));
       }
+    }
+    // time_limit: seconds for each solve, as cfw run --time-limit (README.md, "Misbehaving plugins").
+    if (const YAML::Node value = node["time_limit"]) {
+      double seconds = 0;
+      try {
+        if (value.IsScalar()) seconds = value.as<double>();
+      } catch (const YAML::Exception&) {
+      }
+      if (!std::isfinite(seconds) || seconds <= 0)
+        s.fail(value, field + ".time_limit", fmt::format("expected a number of seconds > 0, got '{}'",
+                                                         value.IsScalar() ? value.Scalar() : std::string("(not a number)")));
+      c.request.time_limit = seconds;
     }
     plan.cases.push_back(std::move(c));
   }
