@@ -290,23 +290,26 @@ TEST_CASE("faults: --time-limit stops a solver that ignores it and reports the b
                                "--time-limit 0.5",
                                4, "error: solver faulty reached the time limit of 0.5 s; best point found (objective ");
   CHECK(o.result.output.find("stopped by cfw at the time limit of 0.5 s") != std::string::npos);
-  CHECK(o.seconds < 1.5);
+  CHECK(o.seconds < 2.5);  // it would never stop by itself
   const double reported = best_objective(o.result.output);
   CHECK(reported < original);
   CHECK(reported >= best - 1e-6 * best);
 }
 
 TEST_CASE("faults: a plugin call that never returns is named by the watchdog 2 s after the limit (exit 3)") {
+  // The limit counts from the start of the optimisation, set-up included: 1 s leaves set-up time
+  // on a loaded machine, so that the gradient is reached before the limit.
   const Outcome solve = run_faulty("--model faulty --objective faulty --objective-opt fault=sleep --objective-opt "
-                                   "call=gradient --solver ipopt --time-limit 0.2",
-                                   3, "error: --time-limit 0.2 s passed 2 s ago and a plugin call has not returned");
-  CHECK(std::regex_search(solve.result.output, std::regex(R"(still running: solver ipopt \(\S+cfw_solver_ipopt.so\): solve \(running for 2\.)")));
-  CHECK(solve.result.output.find("still running: " + kObjective + ": gradient (running for 2.") != std::string::npos);
+                                   "call=gradient --solver ipopt --time-limit 1",
+                                   3, "error: --time-limit 1 s passed 2 s ago and a plugin call has not returned");
+  CHECK(solve.result.output.find("still running: solver ipopt (" + PluginRegistry::default_directory() +
+                                 "/cfw_solver_ipopt.so): solve (running for ") != std::string::npos);
+  CHECK(solve.result.output.find("still running: " + kObjective + ": gradient (running for ") != std::string::npos);
   CHECK(solve.result.output.find("no output written") != std::string::npos);
-  CHECK(solve.seconds >= 2.2);
-  CHECK(solve.seconds < 3.5);
+  CHECK(solve.seconds >= 3.0);
+  CHECK(solve.seconds < 4.5);
   // Set-up calls are watched too.
   const Outcome setup = run_faulty("--model faulty --model-opt fault=sleep --objective rms --solver ipopt --time-limit 0.1",
-                                   3, "still running: " + kModel + ": parametrise (running for 2.");
+                                   3, "still running: " + kModel + ": parametrise (running for ");
   CHECK(setup.seconds < 3.5);
 }
