@@ -116,3 +116,14 @@ add_test(NAME matrix COMMAND test_matrix)
 add_dependencies(test_matrix cfw_model_sevenpoint cfw_model_eightpoint cfw_model_fourpoint cfw_model_cloud
   cfw_model_counterweight cfw_objective_rms cfw_objective_torque cfw_objective_harmonic cfw_objective_max
   cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
+
+# Plugins that misbehave on request (fixtures/faults.hpp), and the kernel's answers to them.
+cfw_fixture_plugin(faulty_model faults model)
+cfw_fixture_plugin(faulty_objective faults objective)
+cfw_fixture_plugin(faulty_solver faults solver)
+add_executable(test_faults test_faults.cpp)
+target_link_libraries(test_faults PRIVATE cfw_test_main)
+add_test(NAME faults COMMAND test_faults)
+add_dependencies(test_bench fixture_faulty_model fixture_faulty_solver)
+add_dependencies(test_faults cfw_cli fixture_faulty_model fixture_faulty_objective fixture_faulty_solver
+  cfw_model_sevenpoint cfw_objective_rms cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)

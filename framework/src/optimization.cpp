@@ -1,5 +1,6 @@
 #include "observed_objective.hpp"
 
+#include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
@@ -75,7 +76,17 @@ MomentMode moment_mode_option(const OptionAssignments& objective_options, const 
   return mode;
 }
 
+// The solver was stopped by Problem past the time limit: report the best point evaluated.
+static void report_time_limit(SolverSummary& summary, const Problem& problem, double time_limit) {
+  summary.status = SolverStatus::time_limit;
+  summary.backend_status = "cfw_time_limit";
+  summary.message = fmt::format("stopped by cfw at the time limit of {} s: the best point evaluated (feasible first) is reported",
+                                time_limit);
+  summary.x = problem.best_point().size() > 0 ? problem.best_point() : problem.start();
+}
+
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
   const Robot& robot = request.robot;
   require_same_joints(request.trajectory, robot.source, robot.joint_count());
   // Load every plugin (and validate every option) before any computation.
@@ -83,22 +94,29 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const auto objective = registry.create_objective(request.objective, request.objective_options);
   const auto solver = registry.create_solver(request.solver, request.solver_options);
   if (request.evaluation == Evaluation::direct) check_direct_evaluation(registry, request);
+  const PluginEntry model_entry = registry.find(PluginKind::model, request.model);
+  const PluginEntry objective_entry = registry.find(PluginKind::objective, request.objective);
+  const std::string model_plugin = plugin_label(PluginKind::model, request.model, model_entry.file);
+  const std::string objective_plugin = plugin_label(PluginKind::objective, request.objective, objective_entry.file);
+  const std::string solver_plugin =
+      plugin_label(PluginKind::solver, request.solver, registry.find(PluginKind::solver, request.solver).file);
   const RegistryObjectives factory(registry);  // must outlive prepare()
-  objective->use_factory(factory);
+  call_plugin(objective_plugin, "use_factory", [&] { objective->use_factory(factory); });
 
   OptimizationResult result;
   std::string moment_default;
-  for (const OptionSpec& option : registry.find(PluginKind::objective, request.objective).info.options)
+  for (const OptionSpec& option : objective_entry.info.options)
     if (option.name == "moment") moment_default = option.default_value;
   result.moment_mode = moment_mode_option(request.objective_options, moment_default);
-  for (const OptionSpec& option : registry.find(PluginKind::model, request.model).info.options)
+  for (const OptionSpec& option : model_entry.info.options)
     if (option.name == "nonnegative")
       result.nonnegative_available = std::none_of(request.model_options.begin(), request.model_options.end(),
                                                   [](const auto& o) { return o.first == "nonnegative" && o.second == "true"; });
   const auto setup_start = std::chrono::steady_clock::now();
   const Regressor regressor(robot, request.trajectory);
-  const Parametrisation model_parametrisation = model->parametrise(robot);
-  validate(model_parametrisation);
+  const Parametrisation model_parametrisation =
+      call_plugin(model_plugin, "parametrise", [&] { return model->parametrise(robot); });
+  validate(model_parametrisation, model_plugin);
   const std::optional<Reduction> reduction =
       pin_insensitive_directions(model_parametrisation, ReactionModel(regressor, model_parametrisation));
   const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
@@ -106,37 +124,57 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead.
   const std::shared_ptr<Objective> evaluated =
       request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
-  evaluated->prepare(reactions);
+  call_plugin(objective_plugin, "prepare", [&] { evaluated->prepare(reactions); });
   // A screening objective chooses its first working set at the start point, before the Problem
   // (which takes the Jacobian's pattern of the working set) exists.
-  const Vector start = Problem::start_point(parametrisation, *evaluated, parametrisation.start);
-  const bool screened = evaluated->update_working_set(start);
+  const bool screened = call_plugin(objective_plugin, "update_working_set", [&] {
+    return evaluated->update_working_set(Problem::start_point(parametrisation, *evaluated, parametrisation.start));
+  });
   const ObservedObjective observed(*evaluated, request.on_evaluation);
   std::optional<Problem> problem;
-  problem.emplace(parametrisation, observed);
+  problem.emplace(parametrisation, observed, objective_plugin);
   result.setup_seconds = seconds_since(setup_start);
-  result.variable_count = model_parametrisation.variable_count() + evaluated->auxiliary_count();
+  result.variable_count = model_parametrisation.variable_count() + problem->variable_count() - problem->model_variable_count();
 
-  check_capabilities(*problem, solver->capabilities(), request.solver);
+  check_capabilities(*problem, call_plugin(solver_plugin, "capabilities", [&] { return solver->capabilities(); }),
+                     request.solver);
   // The original design: the model's (equimomental) start with the objective's auxiliary start,
   // not projected onto the bounds as problem.start() is for the solvers.
-  Vector original_x(problem->variable_count());
-  original_x << parametrisation.start, evaluated->auxiliary_start(parametrisation.start);
+  const Vector original_x = problem->with_auxiliary_start(parametrisation.start);
   const double original = problem->objective(original_x);
+  // Solvers that keep to the time limit stop by themselves and report; a little later (10 % of
+  // the limit, at most 0.5 s) cfw stops the others.
+  const auto seconds = [](double s) {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+  };
+  const auto limit = started + seconds(request.time_limit);
+  const auto stop = limit + seconds(std::min(0.1 * request.time_limit, 0.5));
   const auto solve_round = [&] {
     problem->reset_counts();
     const auto solve_start = std::chrono::steady_clock::now();
+    if (request.time_limit > 0) problem->set_time_limit(limit, stop);
+    SolverSummary summary;
     observed.observe(true);
-    SolverSummary summary = solver->solve(*problem);
+    try {
+      summary = call_plugin(solver_plugin, "solve", [&] { return solver->solve(*problem); });
+    } catch (const TimeLimitReached&) {
+      summary = {};
+      summary.initial_objective = original;
+    }
     observed.observe(false);
+    problem->rethrow_fault();  // an objective's fault that the solver caught and did not pass on
+    const auto unlimited = std::chrono::steady_clock::time_point::max();
+    problem->set_time_limit(unlimited, unlimited);  // the results below are evaluated in full
+    if (problem->time_limit_reached()) report_time_limit(summary, *problem, request.time_limit);
     summary.seconds = seconds_since(solve_start);
     summary.evaluations = problem->counts();
-    if (summary.x.size() != problem->variable_count()) {
-      summary.status = SolverStatus::failed;
-      summary.message = fmt::format("solver returned a point of size {}, expected {}; start point reported",
-                                    summary.x.size(), problem->variable_count());
-      summary.x = problem->start();
-    }
+    if (summary.x.size() != problem->variable_count())
+      throw PluginError(fmt::format("{}: solve returned a point of size {}, expected {}", solver_plugin,
+                                    summary.x.size(), problem->variable_count()));
+    for (Index i = 0; i < summary.x.size(); ++i)
+      if (!std::isfinite(summary.x[i]))
+        throw PluginError(fmt::format("{}: solve returned a point with a non-finite entry {} ({})", solver_plugin, i,
+                                      summary.x[i]));
     return summary;
   };
   result.summary = solve_round();
@@ -149,12 +187,13 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
     const Index m = problem->model_variable_count();
     bool settled = false;
     while (is_success(result.summary.status)) {
-      if (!evaluated->update_working_set(result.summary.x)) {
+      if (!call_plugin(objective_plugin, "update_working_set",
+                       [&] { return evaluated->update_working_set(result.summary.x); })) {
         settled = true;
         break;
       }
       if (result.summary.working_set_rows.size() == kMaxScreeningRounds) break;
-      problem.emplace(parametrisation, observed, Vector(result.summary.x.head(m)));
+      problem.emplace(parametrisation, observed, objective_plugin, Vector(result.summary.x.head(m)));
       SolverSummary round = solve_round();
       round.initial_objective = initial;
       round.iterations += result.summary.iterations;
@@ -175,15 +214,13 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // The design at its tight auxiliary values (the smallest feasible ones: Objective::
   // auxiliary_start), so that z is the design's true objective and the epigraph rows hold,
   // whatever slack or violation the solver left in them; the certificate then judges the design.
-  const Index auxiliary = evaluated->auxiliary_count();
-  if (auxiliary > 0)
-    result.summary.x.tail(auxiliary) = evaluated->auxiliary_start(result.summary.x.head(problem->model_variable_count()));
+  result.summary.x = problem->with_auxiliary_start(result.summary.x.head(problem->model_variable_count()));
   const Vector& x = result.summary.x;
   result.summary.constraint_violation = problem->constraint_violation(x);
   result.original_objective = original;
   result.optimized_objective = problem->objective(x);
   result.summary.objective = result.optimized_objective;
-  result.certificate = certify(*problem, *evaluated, x);
+  result.certificate = call_plugin(objective_plugin, "certificate_terms", [&] { return certify(*problem, *evaluated, x); });
 
   // Report the design in the model's own variables (undoing any pinning of flat directions).
   const Index reduced_count = problem->model_variable_count();
@@ -197,7 +234,11 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
     LinkDesign link;
     link.parameters = parameters.segment<10>(i * kLinkParameters);
     link.properties = mass_properties(link.parameters);
-    link.point_masses = model->point_masses(model_x, i);
+    link.point_masses = call_plugin(model_plugin, "point_masses", [&] { return model->point_masses(model_x, i); });
+    for (const PointMass& mass : link.point_masses)
+      if (!std::isfinite(mass.mass) || !mass.position.allFinite())
+        throw PluginError(fmt::format("{}: point_masses returned a non-finite mass or position for link {}",
+                                      model_plugin, i + 1));
     link.realizability = check_realizability(link.parameters);
     result.links.push_back(std::move(link));
   }

@@ -32,6 +32,10 @@ struct OptimizationRequest {
   // Optional: called after each objective evaluation of the solve with the count so far and the
   // value (cfw run's progress line and --verbose trace). The solver's thread calls it.
   std::function<void(long evaluation, double value)> on_evaluation;
+  // Wall-clock seconds for set-up and solve (0 = none). The solver is given what is left
+  // (Problem::seconds_left); past it Problem's evaluations throw TimeLimitReached and the result
+  // is the best point evaluated, status time_limit (README.md, "Misbehaving plugins").
+  double time_limit = 0;
 };
 
 std::string to_string(Evaluation evaluation);
@@ -64,8 +68,9 @@ struct OptimizationResult {
   bool all_realizable() const;
 };
 
-// Throws InputError, OptionError or PluginError for set-up faults; a solver that does not
-// converge is reported in summary.status, not thrown.
+// Throws InputError, OptionError or PluginError for set-up faults and misbehaving plugins (each
+// call into a plugin goes through call_plugin or Problem, cfw/boundary.hpp); a solver that does
+// not converge or reaches the time limit is reported in summary.status, not thrown.
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request);
 
 // The moment mode named by an objective's `moment` option, or its declared default.

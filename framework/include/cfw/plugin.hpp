@@ -30,7 +30,9 @@ namespace cfw {
 // standard library and Eigen that cfw was built with (README.md, SDK).
 // Version 2: Objective::use_factory and certificate_terms, Solver::capabilities, and Robot/Link with
 // joint placements (URDF, modified DH).
-inline constexpr std::uint32_t kPluginApiVersion = 2;
+// Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time
+// limit, fault and best-point members, SolverSummary::working_set_rows.
+inline constexpr std::uint32_t kPluginApiVersion = 3;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };
 std::string to_string(PluginKind kind);
