@@ -192,8 +192,10 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
         settled = true;
         break;
       }
-      if (result.summary.working_set_rows.size() == kMaxScreeningRounds) break;
+      // The grown working set (also when the round limit ends the loop: z and the violation
+      // below are evaluated on the objective's current rows).
       problem.emplace(parametrisation, observed, objective_plugin, Vector(result.summary.x.head(m)));
+      if (result.summary.working_set_rows.size() == kMaxScreeningRounds) break;
       SolverSummary round = solve_round();
       round.initial_objective = initial;
       round.iterations += result.summary.iterations;
