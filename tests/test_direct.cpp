@@ -68,6 +68,9 @@ const std::vector<OptionAssignments> kOptionSets{
 
 OptimizationResult solve(const std::string& solver, const OptionAssignments& solver_options, Evaluation evaluation) {
   OptimizationRequest request = test::paper_request("sevenpoint", "rms", solver);
+  // Eq. (28) at 101 samples: direct mode reruns Newton-Euler over every sample at each of its
+  // thousands of evaluations, and the agreement does not depend on the sample count.
+  request.trajectory = load_trajectory(test::source_path("bench/cases/inputs/cycloidal_101.yaml"), 6);
   request.solver_options = solver_options;
   request.evaluation = evaluation;
   return optimize(PluginRegistry(), request);
