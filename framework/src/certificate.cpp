@@ -199,7 +199,7 @@ DualPoint build_dual_point(const Problem& problem, const std::vector<NormTerm>& 
   Vector h_projected = h;
   if (free_count > 0) {
     free_fit.compute(F);
-    K_projected -= F * free_fit.solve(K);
+    if (K.cols() > 0) K_projected -= F * free_fit.solve(K);  // Eigen binds a null reference solving for no columns
     h_projected -= F * free_fit.solve(h);
   }
   const Vector z = unknowns > 0 ? nonnegative_least_squares(K_projected, h_projected) : Vector();
