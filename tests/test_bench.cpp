@@ -389,7 +389,7 @@ cases:
   - name: slow
     model: faulty
     objective: rms
-    time_limit: 0.3
+    time_limit: 2
     solver_options:
       faulty: {fault: ignore_limit}
 )");
@@ -403,6 +403,8 @@ cases:
   CHECK(json["results"][0]["status"] == "time_limit");
   CHECK(json["results"][0]["backend_status"] == "cfw_time_limit");
   CHECK(json["results"][0]["solved"] == false);
+  // 2 s, not less: the limit counts from the start of set-up, which under the sanitizers with
+  // another test beside it took most of 0.3 s and left the solver one evaluation.
   CHECK(json["results"][0]["objective"].get<double>() < json["cases"][0]["original_objective"].get<double>());
   fs::remove_all(dir);
 }
