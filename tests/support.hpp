@@ -92,11 +92,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the cfw executable with `arguments` (a shell-quoted string), after `environment`
-// assignments (e.g. "PATH=/empty") when given.
-inline CommandResult run_cli(const std::string& arguments, const std::string& environment = "") {
+// Runs a shell command line and collects what it prints on stdout.
+inline CommandResult run_shell(const std::string& command) {
   CommandResult result;
-  const std::string command = (environment.empty() ? "" : environment + " ") + "'" + CFW_CLI + "' " + arguments + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer{};
@@ -104,6 +102,12 @@ inline CommandResult run_cli(const std::string& arguments, const std::string& en
   const int status = ::pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs the cfw executable with `arguments` (a shell-quoted string), after `environment`
+// assignments (e.g. "PATH=/empty") when given.
+inline CommandResult run_cli(const std::string& arguments, const std::string& environment = "") {
+  return run_shell((environment.empty() ? "" : environment + " ") + "'" + CFW_CLI + "' " + arguments + " 2>&1");
 }
 
 // A fresh, empty directory under the system temporary directory.

@@ -360,16 +360,12 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
     test::write_file(dir / "bad.yaml", one_case);
     const fs::path empty = dir / "empty";
     fs::create_directories(empty);
-    const std::string command = "PATH=" + quoted(empty) + " " + quoted(CFW_CLI) + " bench " + quoted(dir / "bad.yaml") +
-                                " --output " + quoted(dir / "out.json") + " --plot " + quoted(dir / "fig") + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    std::string output;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-    const int status = ::pclose(pipe);
+    const test::CommandResult r = test::run_cli(
+        "bench " + quoted(dir / "bad.yaml") + " --output " + quoted(dir / "out.json") + " --plot " + quoted(dir / "fig"),
+        "PATH=" + quoted(empty));
+    const std::string& output = r.output;
     INFO(output);
-    CHECK(WEXITSTATUS(status) == 5);
+    CHECK(r.exit_code == 5);
     CHECK(output.find("gnuplot not found") != std::string::npos);
     CHECK(output.find("cfw bench:") == std::string::npos);  // nothing was solved
     CHECK_FALSE(fs::exists(dir / "out.json"));

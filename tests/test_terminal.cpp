@@ -70,15 +70,7 @@ std::string without_columns(const fs::path& path, std::size_t first, std::size_t
 
 // `arguments` run under a pseudo-terminal (util-linux script), so that stderr is a terminal.
 test::CommandResult run_at_terminal(const std::string& arguments) {
-  test::CommandResult result;
-  const std::string command = "script -qec \"'" + std::string(CFW_CLI) + "' " + arguments + "\" /dev/null < /dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return test::run_shell("script -qec \"'" + std::string(CFW_CLI) + "' " + arguments + "\" /dev/null < /dev/null");
 }
 
 // The progress line's erase sequence or text ('\r' alone is no sign: a terminal ends lines "\r\n").
