@@ -20,6 +20,12 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}
 set(CFW_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cfw/plugins)
 set(CFW_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cfw/plugins)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The build tree links with the install RUNPATH ($ORIGIN-relative, valid in both trees), plus the
+# absolute directories of dependencies outside the system's (e.g. Open MPI). Otherwise CMake pads
+# the build RUNPATH with ':' to the install RUNPATH's length, and each empty entry makes the loader
+# search the current directory (scripts/check_runpath.sh).
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -39,6 +45,8 @@ add_library(cfw_cholmod INTERFACE)
 target_include_directories(cfw_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cfw_cholmod INTERFACE ${CHOLMOD_LIBRARY})
 find_package(CLI11 REQUIRED)
+# libcrypto: the SHA-256 of each plugin file loaded (registry.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 include(cmake/CfwPlugin.cmake)
 

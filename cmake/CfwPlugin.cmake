@@ -52,7 +52,10 @@ function(cfw_add_plugin name)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
     LIBRARY_OUTPUT_DIRECTORY ${output_dir}
-    INSTALL_RPATH "${rpath}")
+    INSTALL_RPATH "${rpath}"
+    # The build tree has the installed layout: link with the install RUNPATH, so that CMake does
+    # not pad the build one with ':' (an empty entry is the current directory).
+    BUILD_WITH_INSTALL_RPATH ON)
   install(TARGETS ${target} LIBRARY DESTINATION ${install_dir})
   # Every plugin target of this project, e.g. for tests that need them all built.
   set_property(GLOBAL APPEND PROPERTY CFW_PLUGIN_TARGETS ${target})

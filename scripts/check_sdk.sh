@@ -5,7 +5,8 @@
 #   1. the installed files: every public header and nothing private; each header compiles alone
 #      through find_package(cfw) / cfw::framework; the package names no source or build path;
 #   2. the installed cfw runs without LD_LIBRARY_PATH (RUNPATH $ORIGIN/../lib) and finds the
-#      installed plugins beside libcfw;
+#      installed plugins beside libcfw; no installed ELF file (cfw's or the examples') has an empty
+#      or relative RPATH/RUNPATH entry (scripts/check_runpath.sh);
 #   3. every example in examples/ configures with find_package(cfw), builds and installs into a
 #      second prefix; cfw lists and runs them through CFW_PLUGIN_PATH and --plugin-path, and
 #      refuses a constrained problem for the bounds-only gradient_descent solver;
@@ -62,6 +63,7 @@ for file in bin/cfw lib/libcfw.so lib/cmake/cfw/cfwConfig.cmake lib/cmake/cfw/cf
   [[ -e $prefix/$file ]] || fail "$prefix/$file was not installed"
 done
 ! grep -rqF -e "$source_dir" -e "$build" "$prefix/lib/cmake/cfw" || fail "the installed CMake package names the source or build tree"
+expect 0 "$source_dir/scripts/check_runpath.sh" "$prefix"
 for binary in bin/cfw lib/cfw/plugins/cfw_objective_rms.so; do
   runpath=$(readelf -d "$prefix/$binary" | sed -n 's/.*R\(UN\)\?PATH.*\[\(.*\)\]/\2/p')
   [[ $runpath == *'$ORIGIN'* && $runpath != *"$build"* ]] || fail "$binary has RUNPATH '$runpath'"
@@ -115,6 +117,8 @@ for plugin in cfw_model_scaled_links cfw_objective_peak_moment cfw_solver_gradie
   # Outside cfw's prefix, a plugin records the libdir of the cfw it was built against.
   ldd "$plugins/$plugin.so" | grep -qF "libcfw.so.0 => $prefix/lib/libcfw.so.0" || fail "$plugin.so does not resolve libcfw in $prefix"
 done
+
+expect 0 "$source_dir/scripts/check_runpath.sh" "$third"
 
 step "cfw lists and runs the examples through CFW_PLUGIN_PATH and --plugin-path"
 cfw=$prefix/bin/cfw

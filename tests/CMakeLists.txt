@@ -6,23 +6,46 @@ target_compile_definitions(cfw_test_main PUBLIC
   CFW_CLI="$<TARGET_FILE:cfw_cli>"
   CFW_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 
-# Plugins that must be refused, each in a directory of its own.
-function(cfw_fixture_plugin name dir)
-  set(kind model)
-  if(ARGC GREATER 2)
-    set(kind ${ARGV2})
+# Test plugins, each in a directory of its own under fixtures/:
+#   cfw_fixture_plugin(<fixture> DIR <dir> [KIND model|objective|solver] [NAME <name>] [SOURCE <file>] [DEFINE <macro>])
+# builds fixtures/<fixture>.cpp (or SOURCE) into fixtures/<dir>/cfw_<kind>_<name>.so (name: the
+# fixture's unless NAME), with CFW_FIXTURE_NAME="<name>" and DEFINE defined.
+function(cfw_fixture_plugin fixture)
+  cmake_parse_arguments(FIXTURE "" "DIR;KIND;NAME;SOURCE;DEFINE" "" ${ARGN})
+  if(FIXTURE_UNPARSED_ARGUMENTS OR NOT FIXTURE_DIR)
+    message(FATAL_ERROR "cfw_fixture_plugin(${fixture}): needs DIR; unknown arguments ${FIXTURE_UNPARSED_ARGUMENTS}")
   endif()
-  add_library(fixture_${name} MODULE fixtures/${name}.cpp)
-  target_link_libraries(fixture_${name} PRIVATE cfw::framework)
-  set_target_properties(fixture_${name} PROPERTIES PREFIX "" OUTPUT_NAME cfw_${kind}_${name}
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/${dir} CXX_VISIBILITY_PRESET hidden)
+  if(NOT FIXTURE_KIND)
+    set(FIXTURE_KIND model)
+  endif()
+  if(NOT FIXTURE_NAME)
+    set(FIXTURE_NAME ${fixture})
+  endif()
+  if(NOT FIXTURE_SOURCE)
+    set(FIXTURE_SOURCE ${fixture}.cpp)
+  endif()
+  add_library(fixture_${fixture} MODULE fixtures/${FIXTURE_SOURCE})
+  target_link_libraries(fixture_${fixture} PRIVATE cfw::framework)
+  target_compile_definitions(fixture_${fixture} PRIVATE CFW_FIXTURE_NAME="${FIXTURE_NAME}" ${FIXTURE_DEFINE})
+  set_target_properties(fixture_${fixture} PROPERTIES PREFIX "" OUTPUT_NAME cfw_${FIXTURE_KIND}_${FIXTURE_NAME}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/${FIXTURE_DIR} CXX_VISIBILITY_PRESET hidden
+    INSTALL_RPATH ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 endfunction()
-cfw_fixture_plugin(wrong_api wrong_api)
-cfw_fixture_plugin(no_descriptor no_descriptor)
-cfw_fixture_plugin(twin_a duplicate)
-cfw_fixture_plugin(twin_b duplicate)
-cfw_fixture_plugin(override override)
-cfw_fixture_plugin(bounds_only bounds_only solver)
+cfw_fixture_plugin(wrong_api DIR wrong_api)
+cfw_fixture_plugin(no_descriptor DIR no_descriptor)
+cfw_fixture_plugin(override DIR override NAME sevenpoint)
+cfw_fixture_plugin(bounds_only DIR bounds_only KIND solver)
+cfw_fixture_plugin(spoof DIR spoof KIND solver NAME fakeipopt)
+# Plugins that end or crash the process while they are loaded, and one whose info() throws an int.
+foreach(fault exit segv abort info_throws)
+  string(TOUPPER ${fault} macro)
+  cfw_fixture_plugin(loading_${fault} DIR loading NAME ${fault} SOURCE loading_fault.cpp DEFINE LOADING_FAULT_${macro})
+endforeach()
+# A plugin file that others may change (group-writable, as the build makes it): refused unless allowed.
+cfw_fixture_plugin(untrusted DIR untrusted SOURCE named_model.cpp)
+add_custom_command(TARGET fixture_untrusted POST_BUILD COMMAND chmod g+w $<TARGET_FILE:fixture_untrusted>)
+set(cfw_loading_fixtures fixture_loading_exit fixture_loading_segv fixture_loading_abort fixture_loading_info_throws
+  fixture_spoof fixture_untrusted)
 
 foreach(component options robot urdf trajectory dynamics model objective plugins optimization certificate cli plot
     bad_inputs)
@@ -35,10 +58,11 @@ target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(test_urdf PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_urdf cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt)
 target_link_libraries(test_plot PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(test_plugins fixture_wrong_api fixture_no_descriptor fixture_twin_a fixture_twin_b fixture_override
+add_dependencies(test_plugins fixture_wrong_api fixture_no_descriptor fixture_override ${cfw_loading_fixtures}
   cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
-add_dependencies(test_cli cfw_cli fixture_wrong_api fixture_no_descriptor fixture_twin_a fixture_twin_b)
-add_dependencies(test_bad_inputs cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+add_dependencies(test_cli cfw_cli fixture_wrong_api fixture_no_descriptor ${cfw_loading_fixtures} cfw_model_sevenpoint
+  cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+add_dependencies(test_bad_inputs cfw_cli ${cfw_loading_fixtures} cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 add_dependencies(test_plot cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt)
 add_dependencies(test_optimization cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt
   fixture_bounds_only)
@@ -64,9 +88,9 @@ add_dependencies(test_models cfw_cli cfw_model_sevenpoint cfw_model_eightpoint c
   cfw_model_counterweight cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 
 # The SDK's conformance checks (cfw/conformance.hpp) on every in-tree plugin and on broken fixtures.
-cfw_fixture_plugin(wrong_gradient broken objective)
-cfw_fixture_plugin(wrong_sizes broken model)
-cfw_fixture_plugin(short_x broken solver)
+cfw_fixture_plugin(wrong_gradient DIR broken KIND objective)
+cfw_fixture_plugin(wrong_sizes DIR broken)
+cfw_fixture_plugin(short_x DIR broken KIND solver)
 add_executable(test_conformance test_conformance.cpp)
 target_link_libraries(test_conformance PRIVATE cfw_test_main)
 add_test(NAME conformance COMMAND test_conformance)
@@ -99,7 +123,7 @@ add_dependencies(test_direct cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_
 add_executable(test_screening test_screening.cpp)
 target_link_libraries(test_screening PRIVATE cfw_test_main)
 add_test(NAME screening COMMAND test_screening)
-cfw_fixture_plugin(never_settles never_settles objective)
+cfw_fixture_plugin(never_settles DIR never_settles KIND objective)
 add_dependencies(test_screening cfw_model_sevenpoint cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt
   fixture_never_settles)
 
@@ -118,9 +142,9 @@ add_dependencies(test_matrix cfw_model_sevenpoint cfw_model_eightpoint cfw_model
   cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
 
 # Plugins that misbehave on request (fixtures/faults.hpp), and the kernel's answers to them.
-cfw_fixture_plugin(faulty_model faults model)
-cfw_fixture_plugin(faulty_objective faults objective)
-cfw_fixture_plugin(faulty_solver faults solver)
+cfw_fixture_plugin(faulty_model DIR faults NAME faulty)
+cfw_fixture_plugin(faulty_objective DIR faults KIND objective NAME faulty)
+cfw_fixture_plugin(faulty_solver DIR faults KIND solver NAME faulty)
 add_executable(test_faults test_faults.cpp)
 target_link_libraries(test_faults PRIVATE cfw_test_main)
 add_test(NAME faults COMMAND test_faults)
@@ -133,3 +157,13 @@ add_executable(test_readme test_readme.cpp)
 target_link_libraries(test_readme PRIVATE cfw_test_main)
 add_test(NAME readme COMMAND test_readme)
 add_dependencies(test_readme cfw_cli ${cfw_plugin_targets})
+
+# RUNPATHs: no binary of the build tree searches the current directory (scripts/check_runpath.sh).
+add_library(fixture_hijack SHARED fixtures/hijack.cpp)
+set_target_properties(fixture_hijack PROPERTIES OUTPUT_NAME hijack LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/hijack)
+add_executable(test_runpath test_runpath.cpp)
+target_link_libraries(test_runpath PRIVATE cfw_test_main)
+target_compile_definitions(test_runpath PRIVATE CFW_BUILD_DIR="${PROJECT_BINARY_DIR}" CFW_CXX="${CMAKE_CXX_COMPILER}"
+  CFW_HIJACK_LIBRARY="$<TARGET_FILE:fixture_hijack>")
+add_test(NAME runpath COMMAND test_runpath)
+add_dependencies(test_runpath cfw_cli fixture_hijack ${cfw_plugin_targets})

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -85,6 +86,7 @@ TEST_CASE("bad inputs: every row of the README's table is what cfw prints and re
   const fs::path directory = cfw::test::source_path("tests/bad_inputs");
   const fs::path previous = fs::current_path();
   fs::current_path(directory);  // the table's commands name files relative to it
+  ::setenv("CFW_FIXTURES", CFW_FIXTURE_DIR, 1);  // the test plugins that some rows name
   const std::set<std::string> before = tree(directory);
   for (const Row& row : rows) {
     // Every command takes --output (a JSON file; cfw plot's figure directory): none may appear.

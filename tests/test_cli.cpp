@@ -2,6 +2,7 @@
 #include "support.hpp"
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -101,6 +102,74 @@ TEST_CASE("cli: plugins lists every plugin with its options") {
     CHECK(r.output.find(text) != std::string::npos);
 }
 
+TEST_CASE("cli: a run opens only the plugins it needs; plugins names each file that fails and exits 3") {
+  const fs::path dir = test::fresh_directory("cli_loading");
+  fs::permissions(dir, fs::perms(0755));
+  for (const auto& entry : fs::directory_iterator(std::string(CFW_FIXTURE_DIR) + "/loading"))
+    fs::copy_file(entry.path(), dir / entry.path().filename());
+  test::write_file(dir / "cfw_solver_junk.so", "junk\n");
+  fs::create_symlink(dir / "nothere.so", dir / "cfw_objective_dangling.so");
+  const fs::path output = dir / "out" / "r.json";
+  fs::create_directories(output.parent_path());
+  const test::CommandResult run =
+      test::run_cli(kRun + " --quiet --plugin-path " + quoted(dir) + " --output " + quoted(output));
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK(fs::exists(output));
+
+  const test::CommandResult listing = test::run_cli("plugins --plugin-path " + quoted(dir));
+  INFO(listing.output);
+  CHECK(listing.exit_code == 3);
+  for (const std::string file : {"cfw_model_exit.so", "cfw_model_segv.so", "cfw_model_abort.so",
+                                 "cfw_model_info_throws.so", "cfw_solver_junk.so", "cfw_objective_dangling.so"})
+    CHECK(listing.output.find("failed " + (dir / file).string() + "\n") != std::string::npos);
+  CHECK(listing.output.find("solver ipopt 1.0.0") != std::string::npos);
+  CHECK(listing.output.find("error: 6 plugin file(s) could not be loaded (listed above)") != std::string::npos);
+  const test::CommandResult describe = test::run_cli("describe ipopt --plugin-path " + quoted(dir));
+  CHECK(describe.exit_code == 3);
+  CHECK(describe.output.find("solver ipopt 1.0.0") != std::string::npos);
+  CHECK(describe.output.find("error: " + (dir / "cfw_model_segv.so").string() + ": crashed while loading") !=
+        std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: result.json and the report name each plugin's file, version and SHA-256") {
+  const fs::path dir = test::fresh_directory("cli_provenance");
+  const test::CommandResult r = test::run_cli(kRun + " --quiet --output " + quoted(dir / "r.json"));
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json plugins = test::read_json(dir / "r.json")["plugins"];
+  REQUIRE(plugins.size() == 3);
+  const std::vector<std::string> names{"sevenpoint", "rms", "ipopt"}, kinds{"model", "objective", "solver"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string file = plugins[i]["file"];
+    CHECK(plugins[i]["kind"] == kinds[i]);
+    CHECK(plugins[i]["name"] == names[i]);
+    CHECK(file.find("/cfw_" + kinds[i] + "_" + names[i] + ".so") != std::string::npos);
+    const std::string sha256 = test::run_shell("sha256sum '" + file + "'").output.substr(0, 64);
+    CHECK(plugins[i]["sha256"] == sha256);
+    CHECK(r.output.find(fmt::format("plugin      {} {} {}, {}, sha256 {}\n", kinds[i], names[i],
+                                    plugins[i]["version"].get<std::string>(), file, sha256)) != std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: an untrusted plugin file is refused naming it, unless --allow-untrusted-plugins") {
+  const fs::path dir = test::fresh_directory("cli_untrusted");
+  fs::permissions(dir, fs::perms(0755));  // whatever the umask: only the file is made untrusted
+  const fs::path file = dir / "cfw_model_untrusted.so";
+  fs::copy_file(std::string(CFW_FIXTURE_DIR) + "/untrusted/cfw_model_untrusted.so", file);
+  fs::permissions(file, fs::perms(0775));
+  const std::string run = "run --model untrusted --objective rms --solver ipopt --plugin-path " + quoted(dir);
+  check_refused(run, 3, file.string() + ": the plugin file is writable by group (mode 0775); refused");
+  // Allowed, it loads (and this fixture refuses to parametrise, naming itself).
+  check_refused(run + " --allow-untrusted-plugins", 2, "fixture model 'untrusted' was used");
+  const test::CommandResult listing = test::run_cli("plugins --plugin-path " + quoted(dir));
+  CHECK(listing.exit_code == 3);
+  CHECK(listing.output.find("failed " + file.string()) != std::string::npos);
+  CHECK(test::run_cli("plugins --allow-untrusted-plugins --plugin-path " + quoted(dir)).exit_code == 0);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no output") {
   const fs::path dir = test::fresh_directory("cli_inputs");
   const auto robot_file = [&](const std::string& name, const std::string& text) {
@@ -109,11 +178,21 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
   };
   SUBCASE("plugins") {
     check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
-    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/wrong_api", 3,
+    const std::string fixtures = CFW_FIXTURE_DIR;
+    check_refused("run --model wrong_api --objective rms --solver ipopt --plugin-path " + fixtures + "/wrong_api", 3,
                   "cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3");
-    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/no_descriptor", 3,
-                  "cfw_model_no_descriptor.so: not a cfw plugin");
-    check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/duplicate", 3, "duplicate model plugin 'twin'");
+    check_refused("run --model no_descriptor --objective rms --solver ipopt --plugin-path " + fixtures + "/no_descriptor",
+                  3, "cfw_model_no_descriptor.so: not a cfw plugin");
+    check_refused("run --model sevenpoint --objective rms --solver fakeipopt --plugin-path " + fixtures + "/spoof", 3,
+                  "cfw_solver_fakeipopt.so: declares solver 'ipopt' but its file name says solver 'fakeipopt'");
+    for (const auto& [fault, message] : {std::pair{"exit", "cfw_model_exit.so: ended the process while loading"},
+                                         std::pair{"segv", "cfw_model_segv.so: crashed while loading (signal 11"},
+                                         std::pair{"abort", "cfw_model_abort.so: crashed while loading (signal 6"}})
+      check_refused(fmt::format("run --model {} --objective rms --solver ipopt --plugin-path {}/loading", fault, fixtures),
+                    3, message);
+    check_refused("run --model info_throws --objective rms --solver ipopt --plugin-path " + fixtures + "/loading", 3,
+                  "cfw_model_info_throws.so: info() threw an exception not derived from std::exception");
+    check_refused(kRun + " --plugin-path " + quoted(dir / "nothere"), 2, "nothere: no such directory");
   }
   SUBCASE("robot files") {
     check_refused(kRun + " --robot " + robot_file("bad.yaml", "links: [\n"), 2, "bad.yaml:2: malformed YAML");

@@ -20,12 +20,11 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kFixtures = std::string(CFW_FIXTURE_DIR) + "/faults";
-std::string fixture(const std::string& kind, const std::string& name) {
-  return kind + " faulty (" + kFixtures + "/cfw_" + kind + "_faulty_" + name + ".so)";
-}
-const std::string kModel = fixture("model", "model");
-const std::string kObjective = fixture("objective", "objective");
-const std::string kSolver = fixture("solver", "solver");
+// The plugin label of a fixture: "model faulty (<dir>/cfw_model_faulty.so)".
+std::string fixture(const std::string& kind) { return kind + " faulty (" + kFixtures + "/cfw_" + kind + "_faulty.so)"; }
+const std::string kModel = fixture("model");
+const std::string kObjective = fixture("objective");
+const std::string kSolver = fixture("solver");
 
 std::string in_quotes(const fs::path& path) { return std::string("'").append(path.string()).append("'"); }
 

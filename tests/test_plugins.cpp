@@ -5,9 +5,12 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 
 using namespace cfw;
+namespace fs = std::filesystem;
 
 namespace {
 std::string fixture(const char* dir) { return std::string(CFW_FIXTURE_DIR) + "/" + dir; }
@@ -34,38 +37,111 @@ TEST_CASE("plugins: unknown names list what is available") {
                        doctest::Contains("unknown solver 'snopt'; available: ipopt, nlopt"), PluginError);
 }
 
-TEST_CASE("plugins: files that cannot be trusted are refused by name") {
-  CHECK_THROWS_WITH_AS(PluginRegistry({fixture("wrong_api")}).create_model("sevenpoint", {}),
+TEST_CASE("plugins: files that cannot be used are refused by name, when asked for") {
+  CHECK_THROWS_WITH_AS(PluginRegistry({fixture("wrong_api")}).create_model("wrong_api", {}),
                        doctest::Contains("cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3"),
                        PluginError);
   CHECK_THROWS_WITH_AS(PluginRegistry({fixture("no_descriptor")}).list(PluginKind::model),
                        doctest::Contains("cfw_model_no_descriptor.so: not a cfw plugin (no cfw_plugin_descriptor symbol)"),
                        PluginError);
-  CHECK_THROWS_WITH_AS(PluginRegistry({fixture("duplicate")}).create_model("twin", {}),
-                       doctest::Contains("cfw_model_twin_b.so: duplicate model plugin 'twin' (also declared by"),
-                       PluginError);
-  // Other kinds are not affected by a broken model plugin.
+  // A run opens only the files it needs: the broken one beside them is never loaded.
+  CHECK(PluginRegistry({fixture("wrong_api")}).find(PluginKind::model, "sevenpoint").file.find("wrong_api") ==
+        std::string::npos);
   CHECK(PluginRegistry({fixture("wrong_api")}).list(PluginKind::solver).size() == 2);
 }
 
-TEST_CASE("plugins: --plugin-path comes first, then CFW_PLUGIN_PATH, then the built-in directory") {
-  const Robot robot = default_robot();
-  {
-    const PluginRegistry registry({fixture("override")});
-    const PluginEntry entry = registry.find(PluginKind::model, "sevenpoint");
-    CHECK(entry.file.find("override") != std::string::npos);
-    CHECK(entry.shadowed.size() == 1);
-    CHECK(registry.list(PluginKind::model).size() == 5);  // the override shadows; it adds no name
-    CHECK_THROWS_WITH(registry.create_model("sevenpoint", {})->parametrise(robot), "fixture model 'sevenpoint' was used");
-  }
-  ::setenv("CFW_PLUGIN_PATH", ("/nonexistent:" + fixture("override")).c_str(), 1);
-  {
-    const PluginRegistry registry;
-    CHECK(registry.directories().size() == 3);
-    CHECK_THROWS_WITH(registry.create_model("sevenpoint", {})->parametrise(robot), "fixture model 'sevenpoint' was used");
-  }
-  ::unsetenv("CFW_PLUGIN_PATH");
-  CHECK_NOTHROW(PluginRegistry().create_model("sevenpoint", {})->parametrise(robot));
+TEST_CASE("plugins: a plugin's kind and name are its file name's") {
+  const PluginRegistry registry({fixture("spoof")});
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::solver, "fakeipopt"),
+                       doctest::Contains("cfw_solver_fakeipopt.so: declares solver 'ipopt' but its file name says "
+                                         "solver 'fakeipopt'"),
+                       PluginError);
+  // It does not replace the real ipopt, which is found and loaded with its version and SHA-256.
+  const PluginEntry ipopt = registry.find(PluginKind::solver, "ipopt");
+  CHECK(ipopt.file == PluginRegistry::default_directory() + "/cfw_solver_ipopt.so");
+  CHECK(ipopt.info.version == "1.0.0");
+  const test::CommandResult sha = cfw::test::run_shell("sha256sum '" + ipopt.file + "'");
+  CHECK(sha.output.substr(0, 64) == ipopt.sha256);
+  // Names that cannot be a file name are unknown, not a path.
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::solver, "../spoof/cfw_solver_fakeipopt"),
+                       doctest::Contains("unknown solver '../spoof/cfw_solver_fakeipopt'; available: fakeipopt, ipopt"),
+                       PluginError);
+}
+
+TEST_CASE("plugins: a plugin that exits, crashes, aborts or throws while loading is named, and cfw goes on") {
+  const PluginRegistry registry({fixture("loading")});
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::model, "exit"),
+                       doctest::Contains("cfw_model_exit.so: ended the process while loading (exit status 0)"), PluginError);
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::model, "segv"),
+                       doctest::Contains("cfw_model_segv.so: crashed while loading (signal 11"), PluginError);
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::model, "abort"),
+                       doctest::Contains("cfw_model_abort.so: crashed while loading (signal 6"), PluginError);
+  CHECK_THROWS_WITH_AS(registry.find(PluginKind::model, "info_throws"),
+                       doctest::Contains("cfw_model_info_throws.so: info() threw an exception not derived from "
+                                         "std::exception"),
+                       PluginError);
+  // The survey lists every plugin that loads and names each file that does not.
+  const PluginSurvey survey = registry.survey();
+  CHECK(survey.plugins.size() == 12);
+  std::vector<std::string> failed;
+  for (const PluginFailure& failure : survey.failures) failed.push_back(fs::path(failure.file).filename().string());
+  CHECK(failed == std::vector<std::string>{"cfw_model_abort.so", "cfw_model_exit.so", "cfw_model_info_throws.so",
+                                           "cfw_model_segv.so"});
+  CHECK_NOTHROW(registry.create_model("sevenpoint", {}));
+}
+
+TEST_CASE("plugins: junk and dangling symlinks in a search directory affect only a run that asks for them") {
+  const fs::path dir = cfw::test::fresh_directory("plugins_junk");
+  cfw::test::write_file(dir / "cfw_solver_junk.so", "not an ELF file\n");
+  fs::create_symlink(dir / "nothere.so", dir / "cfw_solver_dangling.so");
+  const PluginRegistry registry({dir.string()});
+  CHECK_NOTHROW(registry.create_solver("ipopt", {}));
+  CHECK_THROWS_WITH_AS(registry.create_solver("junk", {}), doctest::Contains("cfw_solver_junk.so: cannot load plugin"),
+                       PluginError);
+  CHECK_THROWS_WITH_AS(registry.create_solver("dangling", {}),
+                       doctest::Contains("cfw_solver_dangling.so: cannot read the plugin file"), PluginError);
+  CHECK(registry.survey().failures.size() == 2);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("plugins: files and directories others can write to are refused, unless allowed") {
+  const fs::path dir = cfw::test::fresh_directory("plugins_trust");
+  fs::permissions(dir, fs::perms(0755));  // whatever the umask; the test makes its own bad permissions
+  fs::copy_file(fixture("override") + "/cfw_model_sevenpoint.so", dir / "cfw_model_sevenpoint.so");
+  fs::permissions(dir / "cfw_model_sevenpoint.so", fs::perms(0755));
+  const auto refusal = [&] {
+    try {
+      PluginRegistry({dir.string()}).find(PluginKind::model, "sevenpoint");
+    } catch (const PluginError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  REQUIRE(refusal().empty());
+  fs::permissions(dir / "cfw_model_sevenpoint.so", fs::perms::group_write, fs::perm_options::add);
+  CHECK(refusal().find((dir / "cfw_model_sevenpoint.so").string() + ": the plugin file is writable by group (mode 0") == 0);
+  fs::permissions(dir / "cfw_model_sevenpoint.so", fs::perms::group_write, fs::perm_options::remove);
+  fs::permissions(dir, fs::perms::others_write, fs::perm_options::add);
+  CHECK(refusal().find(dir.string() + ": the plugin directory is writable by others (mode 0") == 0);
+  CHECK(refusal().find("--allow-untrusted-plugins") != std::string::npos);
+  // Allowed explicitly, it loads; the refusal is the registry's, not the file's.
+  CHECK(PluginRegistry({dir.string()}, {true}).find(PluginKind::model, "sevenpoint").file ==
+        (dir / "cfw_model_sevenpoint.so").string());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("plugins: a --plugin-path that is not a directory is bad input") {
+  CHECK_THROWS_WITH_AS(PluginRegistry({"/nonexistent/plugins"}), "--plugin-path /nonexistent/plugins: no such directory",
+                       InputError);
+  CHECK_THROWS_WITH_AS(PluginRegistry({cfw::test::source_path("README.md")}),
+                       doctest::Contains("README.md: not a directory"), InputError);
+}
+
+TEST_CASE("plugins: text from a plugin or a file is printed with its control characters escaped") {
+  CHECK(printable("ipopt\n\x1b[31merror: fake\t\r\x7f") == "ipopt\\n\\x1b[31merror: fake\\t\\r\\x7f");
+  CHECK(printable("m\xc2\xb5 \xe2\x80\x94 ok") == "m\xc2\xb5 \xe2\x80\x94 ok");       // UTF-8 stays
+  CHECK(printable("\xc2\x9b" "31m \xff\xc3") == "\\xc2\\x9b31m \\xff\\xc3");                // C1 CSI, invalid bytes
+  CHECK(printable(std::string("a\0b", 3)) == "a\\x00b");
 }
 
 TEST_CASE("plugins: options are checked against each plugin's table and its back-end") {

@@ -1,4 +1,5 @@
 #include "bench.hpp"
+#include "plugin_options.hpp"
 
 #include "plot.hpp"
 #include "progress.hpp"
@@ -1190,7 +1191,7 @@ void add_options(CLI::App& command, Settings& settings) {
   command.add_option("--plot-format", settings.plot_format, "figure format: png, svg or both (default both)")->needs(plot);
   command.add_option("--plot-size", settings.plot_size, "figure size WIDTHxHEIGHT in pixels (default 1200x800)")
       ->needs(plot);
-  command.add_option("--plugin-path", settings.plugin_path, "directory searched for plugins first (repeatable)");
+  cli::add_plugin_options(command, settings.plugin_path, settings.allow_untrusted_plugins);
 }
 
 void check_case_file(const Settings& settings, const PluginRegistry& registry) { read_plan(settings, registry); }
@@ -1199,7 +1200,7 @@ int run(const Settings& settings) {
   const auto start = std::chrono::steady_clock::now();
   Cluster cluster;
   const bool root = cluster.rank() == 0;
-  const PluginRegistry registry(settings.plugin_path);
+  const PluginRegistry registry(settings.plugin_path, {settings.allow_untrusted_plugins});
 
   // Phase 1, on every rank: read and check everything (and, on rank 0, the outputs' places).
   Plan plan;

@@ -27,6 +27,7 @@ struct Settings {
   std::string output, csv;                  // JSON and CSV files
   std::string plot_directory, plot_format = "both", plot_size = "1200x800";
   std::vector<std::string> plugin_path;
+  bool allow_untrusted_plugins = false;  // --allow-untrusted-plugins
 };
 
 void add_options(CLI::App& command, Settings& settings);

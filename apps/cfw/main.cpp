@@ -1,5 +1,6 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
+#include "plugin_options.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -37,6 +38,7 @@ constexpr double kWatchdogGrace = 2.0;
 struct InputOptions {
   std::string robot, trajectory, output, csv_directory, urdf_output;
   std::vector<std::string> plugin_path;
+  bool allow_untrusted_plugins = false;
 };
 
 // --plot DIR [--plot-format F] [--plot-size WxH] on run and analyze; cfw plot has the same as
@@ -80,7 +82,7 @@ void add_input_options(CLI::App& command, InputOptions& input) {
                      "write the design (run: optimized; analyze: as given) as URDF to this file");
   command.add_option("--output", input.output, "write the result as JSON to this file");
   command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory");
-  command.add_option("--plugin-path", input.plugin_path, "directory searched for plugins first (repeatable)");
+  cfw::cli::add_plugin_options(command, input.plugin_path, input.allow_untrusted_plugins);
 }
 
 cfw::Robot load_robot(const InputOptions& input) {
@@ -154,7 +156,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
                 const std::vector<std::string>& model_options, const std::vector<std::string>& objective_options,
                 const std::vector<std::string>& solver_options, const std::string& evaluation, double time_limit) {
   const std::optional<cfw::plot::Options> figure_request = requested_figures(plot);
-  const cfw::PluginRegistry registry(input.plugin_path);
+  const cfw::PluginRegistry registry(input.plugin_path, {input.allow_untrusted_plugins});
   cfw::OptimizationRequest request;
   request.robot = load_robot(input);
   request.trajectory = load_trajectory(input, request.robot);
@@ -244,27 +246,33 @@ int plot_command(const std::string& csv_directory, const std::string& output, co
   return exit_success;
 }
 
-int plugins_command(const std::vector<std::string>& plugin_path) {
-  const cfw::PluginRegistry registry(plugin_path);
-  std::fputs(cfw::report::plugins_text(registry.list_all(), registry.directories()).c_str(), stdout);
-  return exit_success;
+// Both survive a plugin file that fails, crashes or exits while loading: it is named, and the
+// exit status is 3 (README "Exit codes").
+int plugins_command(const std::vector<std::string>& plugin_path, bool allow_untrusted) {
+  const cfw::PluginRegistry registry(plugin_path, {allow_untrusted});
+  const cfw::PluginSurvey survey = registry.survey();
+  std::fputs(cfw::report::plugins_text(survey, registry.directories()).c_str(), stdout);
+  if (survey.failures.empty()) return exit_success;
+  std::fprintf(stderr, "error: %zu plugin file(s) could not be loaded (listed above)\n", survey.failures.size());
+  return exit_plugin_error;
 }
 
-int describe_command(const std::string& name, const std::vector<std::string>& plugin_path) {
-  const cfw::PluginRegistry registry(plugin_path);
-  const std::vector<cfw::PluginEntry> entries = registry.list_all();
+int describe_command(const std::string& name, const std::vector<std::string>& plugin_path, bool allow_untrusted) {
+  const cfw::PluginRegistry registry(plugin_path, {allow_untrusted});
+  const cfw::PluginSurvey survey = registry.survey();
   std::string out;
   std::vector<std::string> known;
-  for (const auto& entry : entries) {
+  for (const auto& entry : survey.plugins) {
     if (entry.info.name == name) out += (out.empty() ? "" : "\n") + cfw::report::plugin_text(entry);
     if (std::find(known.begin(), known.end(), entry.info.name) == known.end()) known.push_back(entry.info.name);
   }
+  for (const auto& failure : survey.failures) std::fprintf(stderr, "error: %s\n", cfw::printable(failure.reason).c_str());
   if (out.empty())
-    throw cfw::InputError(fmt::format("unknown plugin '{}'; known plugins: {} (searched {})", name,
+    throw cfw::InputError(fmt::format("unknown plugin '{}'; known plugins: {} (searched {})", cfw::printable(name),
                                       known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", ")),
                                       fmt::join(registry.directories(), ":")));
   std::fputs(out.c_str(), stdout);
-  return exit_success;
+  return survey.failures.empty() ? exit_success : exit_plugin_error;
 }
 
 // `cfw help COMMAND` prints what `cfw COMMAND --help` prints; `cfw help` what `cfw --help` does.
@@ -297,6 +305,7 @@ int main(int argc, char** argv) {
   std::string model, objective, solver, evaluation = "regressor";
   double time_limit = 0;
   std::vector<std::string> model_options, objective_options, solver_options, plugins_path;
+  bool allow_untrusted_plugins = false;
 
   CLI::App* run = app.add_subcommand("run", "optimise the link mass distribution and report original vs optimized");
   add_input_options(*run, run_input);
@@ -341,12 +350,12 @@ int main(int argc, char** argv) {
   cfw::bench::add_options(*bench, bench_settings);
 
   CLI::App* plugins = app.add_subcommand("plugins", "list every plugin found, with its options");
-  plugins->add_option("--plugin-path", plugins_path, "directory searched for plugins first (repeatable)");
+  cfw::cli::add_plugin_options(*plugins, plugins_path, allow_untrusted_plugins);
 
   std::string describe_name;
   CLI::App* describe = app.add_subcommand("describe", "one plugin: kind, version, summary and every option");
   describe->add_option("plugin", describe_name, "plugin name, e.g. ipopt")->required();
-  describe->add_option("--plugin-path", plugins_path, "directory searched for plugins first (repeatable)");
+  cfw::cli::add_plugin_options(*describe, plugins_path, allow_untrusted_plugins);
 
   std::string help_topic;
   CLI::App* help = app.add_subcommand("help", "the help of a command (the same as cfw COMMAND --help)");
@@ -365,21 +374,24 @@ int main(int argc, char** argv) {
                          solver_options, evaluation, time_limit);
     if (*analyze) return analyze_command(analyze_input, analyze_plot);
     if (*plot) return plot_command(plot_csv, plot_output, plot_plot, plot_moment);
-    if (*plugins) return plugins_command(plugins_path);
-    if (*describe) return describe_command(describe_name, plugins_path);
+    if (*plugins) return plugins_command(plugins_path, allow_untrusted_plugins);
+    if (*describe) return describe_command(describe_name, plugins_path, allow_untrusted_plugins);
     if (*help) return help_command(app, help_topic);
     if (*bench) return cfw::bench::run(bench_settings);
   } catch (const cfw::PluginError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", cfw::printable(e.what()).c_str());
     return exit_plugin_error;
   } catch (const cfw::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", cfw::printable(e.what()).c_str());
     return exit_bad_input;
   } catch (const cfw::plot::PlotError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return exit_plot_error;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "internal error: %s\n", e.what());
+    std::fprintf(stderr, "internal error: %s\n", cfw::printable(e.what()).c_str());
+    return exit_internal_error;
+  } catch (...) {
+    std::fputs("internal error: an exception not derived from std::exception\n", stderr);
     return exit_internal_error;
   }
   return exit_internal_error;

@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
@@ -72,6 +73,18 @@ json options_json(const OptionAssignments& options) {
   return object;
 }
 
+// Which files ran: a plugin's name says little when another file may declare it.
+json plugins_json(const std::vector<PluginEntry>& plugins) {
+  json list = json::array();
+  for (const PluginEntry& p : plugins)
+    list.push_back({{"kind", to_string(p.info.kind)},
+                    {"name", p.info.name},
+                    {"version", printable(p.info.version)},
+                    {"file", printable(p.file)},
+                    {"sha256", p.sha256}});
+  return list;
+}
+
 json rms_json(const RmsTable& rms, MomentMode mode) {
   return {{"force", to_json(force_rms(rms, mode))}, {"moment", to_json(moment_rms(rms, mode))}};
 }
@@ -84,12 +97,16 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
   std::string out;
   out += fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
   out += trajectory_line(request.trajectory);
-  out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n\n", request.model,
+  out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n", request.model,
                      result.variable_count,
                      result.pinned_directions > 0
                          ? fmt::format(", {} directions that change no reaction held at the start", result.pinned_directions)
                          : "",
                      request.objective, mode_name(mode), request.solver);
+  for (const PluginEntry& p : result.plugins)
+    out += fmt::format("plugin      {} {} {}, {}, sha256 {}\n", to_string(p.info.kind), p.info.name,
+                       printable(p.info.version), printable(p.file), p.sha256);
+  out += "\n";
 
   out += fmt::format("Table 2: RMS reaction force (N) and moment (N m, {}) per joint\n", mode_name(mode));
   out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", "joint", "f original", "f optimized", "n original",
@@ -169,11 +186,11 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
        {{"objective", result.optimized_objective}, {"rms", rms_json(result.optimized_rms, mode)}, {"links", links}}},
       {"solver",
        {{"name", request.solver},
-        {"description", s.solver},
+        {"description", printable(s.solver)},
         {"options", options_json(request.solver_options)},
         {"status", to_string(s.status)},
-        {"backend_status", s.backend_status},
-        {"message", s.message},
+        {"backend_status", printable(s.backend_status)},
+        {"message", printable(s.message)},
         {"iterations", s.iterations},
         {"evaluations", s.evaluations.objective},
         {"gradient_evaluations", s.evaluations.gradient},
@@ -182,6 +199,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
         {"x", to_json(s.x)},
         {"history", history}}},
       {"certificate", certificate_json(result.certificate)},
+      {"plugins", plugins_json(result.plugins)},
       // The only fields that differ between two runs of the same command (README "Determinism").
       {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
@@ -232,24 +250,26 @@ std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, cons
 }
 
 std::string plugin_text(const PluginEntry& entry) {
-  const PluginInfo& info = entry.info;
-  std::string out =
-      fmt::format("{} {} {}\n  {}\n  file: {}\n", to_string(info.kind), info.name, info.version, info.summary, entry.file);
-  for (const auto& shadowed : entry.shadowed) out += fmt::format("  shadows: {}\n", shadowed);
+  const PluginInfo& info = entry.info;  // everything from the plugin printed through printable()
+  std::string out = fmt::format("{} {} {}\n  {}\n  file: {}\n", to_string(info.kind), info.name, printable(info.version),
+                                printable(info.summary), printable(entry.file));
+  for (const auto& shadowed : entry.shadowed) out += fmt::format("  shadows: {}\n", printable(shadowed));
   for (const auto& option : info.options) {
-    out += fmt::format("  option {} ({}, default {}): {}", option.name, to_string(option.type),
-                       option.default_value.empty() ? "\"\"" : option.default_value, option.help);
-    if (!option.choices.empty()) out += fmt::format(" [{}]", fmt::join(option.choices, "|"));
+    out += fmt::format("  option {} ({}, default {}): {}", printable(option.name), to_string(option.type),
+                       option.default_value.empty() ? "\"\"" : printable(option.default_value), printable(option.help));
+    if (!option.choices.empty()) out += printable(fmt::format(" [{}]", fmt::join(option.choices, "|")));
     out += "\n";
   }
   if (!info.native_option_prefix.empty())
-    out += fmt::format("  option {}.<name>: passed through to the back-end\n", info.native_option_prefix);
+    out += fmt::format("  option {}.<name>: passed through to the back-end\n", printable(info.native_option_prefix));
   return out;
 }
 
-std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories) {
-  std::string out = fmt::format("plugin search path: {}\n", fmt::join(directories, ":"));
-  for (const auto& entry : entries) out += "\n" + plugin_text(entry);
+std::string plugins_text(const PluginSurvey& survey, const std::vector<std::string>& directories) {
+  std::string out = fmt::format("plugin search path: {}\n", printable(fmt::format("{}", fmt::join(directories, ":"))));
+  for (const auto& entry : survey.plugins) out.append("\n").append(plugin_text(entry));
+  for (const auto& failure : survey.failures)
+    out += fmt::format("\nfailed {}\n  {}\n", printable(failure.file), printable(failure.reason));
   return out;
 }
 

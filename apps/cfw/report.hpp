@@ -24,6 +24,7 @@ std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, cons
 // One plugin: kind, name, version, summary, file, what it shadows, and every option with its type,
 // default, help and allowed values (cfw plugins lists these; cfw describe NAME prints one).
 std::string plugin_text(const PluginEntry& entry);
-std::string plugins_text(const std::vector<PluginEntry>& entries, const std::vector<std::string>& directories);
+// Then each file that could not be loaded, as "failed FILE" and the reason.
+std::string plugins_text(const PluginSurvey& survey, const std::vector<std::string>& directories);
 
 }  // namespace cfw::report

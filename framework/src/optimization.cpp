@@ -104,6 +104,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   call_plugin(objective_plugin, "use_factory", [&] { objective->use_factory(factory); });
 
   OptimizationResult result;
+  result.plugins = {model_entry, objective_entry, registry.find(PluginKind::solver, request.solver)};
   std::string moment_default;
   for (const OptionSpec& option : objective_entry.info.options)
     if (option.name == "moment") moment_default = option.default_value;

@@ -1,3 +1,4 @@
+#include <cfw/error.hpp>
 #include <cfw/solver.hpp>
 
 #include <fmt/format.h>
@@ -25,13 +26,16 @@ bool is_success(SolverStatus status) {
 std::string SolverSummary::brief() const {
   return fmt::format("{}: {} ({}), objective {:.9g} -> {:.9g}, {} iterations, {} f / {} grad evaluations, "
                      "{:.3f} s, max violation {:.2e}",
-                     solver, to_string(status), backend_status, initial_objective, objective, iterations,
+                     printable(solver), to_string(status), printable(backend_status), initial_objective, objective, iterations,
                      evaluations.objective, evaluations.gradient, seconds, constraint_violation);
 }
 
 std::string SolverSummary::full() const {
   std::string out;
-  const auto row = [&out](const char* key, const std::string& value) { out += fmt::format("  {:<22}{}\n", key, value); };
+  // The solver's own texts (name, back-end status, message) are printed escaped.
+  const auto row = [&out](const char* key, const std::string& value) {
+    out += fmt::format("  {:<22}{}\n", key, printable(value));
+  };
   row("solver", solver);
   row("status", fmt::format("{} (back-end: {})", to_string(status), backend_status));
   if (!message.empty()) row("message", message);

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cfw {
@@ -46,5 +47,10 @@ class TimeLimitReached : public Error {
 
 // Suggests the closest of `candidates` to `word` ("" when none is close), for "did you mean".
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+// `text` safe to print on a terminal: control characters (C0, DEL, C1) and bytes that are not
+// UTF-8 become \n, \t, \r or \xNN, so that text from a plugin or a file cannot move the cursor,
+// colour the output or fake an "error:" line. Valid UTF-8 other than controls is kept.
+std::string printable(std::string_view text);
 
 }  // namespace cfw

@@ -64,6 +64,7 @@ struct OptimizationResult {
   double setup_seconds = 0;  // regressor, model and objective preparation
   // Whether the model has a `nonnegative` option not set to true: the way to a realizable design.
   bool nonnegative_available = false;
+  std::vector<PluginEntry> plugins;  // model, objective and solver as loaded: file, version, SHA-256
 
   bool all_realizable() const;
 };
