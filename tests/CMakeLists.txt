@@ -45,6 +45,12 @@ add_dependencies(test_optimization cfw_model_sevenpoint cfw_objective_rms cfw_so
 add_dependencies(test_objective cfw_model_sevenpoint cfw_objective_rms)
 add_dependencies(test_certificate cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 
+# Output files: OutputTransaction, outputs that are inputs, roll-back, signals (test_outputs.cpp).
+add_executable(test_outputs test_outputs.cpp)
+target_link_libraries(test_outputs PRIVATE cfw_test_main nlohmann_json::nlohmann_json)
+add_test(NAME outputs COMMAND test_outputs)
+add_dependencies(test_outputs cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt)
+
 # Cross-checks of the reactions: against Orocos KDL (a test-only dependency; libcfw never links
 # it) and against closed forms and momentum balance.
 find_package(orocos_kdl REQUIRED)

@@ -110,7 +110,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
   SUBCASE("plugins") {
     check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/wrong_api", 3,
-                  "cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3");
+                  "cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/no_descriptor", 3,
                   "cfw_model_no_descriptor.so: not a cfw plugin");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/duplicate", 3, "duplicate model plugin 'twin'");

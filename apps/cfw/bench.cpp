@@ -1,5 +1,6 @@
 #include "bench.hpp"
 
+#include "outputs.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 
@@ -52,6 +53,7 @@ constexpr int kDefaultRepetitions = 3;
 constexpr double kDefaultTolerance = 1e-6;  // relative objective gap above which a result is a failure
 constexpr double kFeasibility = 1e-6;       // constraint violation up to which a point counts as feasible
 const std::vector<std::string> kDefaultSolvers = {"ipopt", "nlopt:slsqp", "nlopt:mma", "nlopt:ccsaq", "nlopt:cobyla"};
+const std::vector<std::string> kProfileFigures = {"profile_time", "profile_evaluations"};  // time, evaluations
 
 // The exit codes main() gives these exceptions (README.md, "Exit codes"); the ranks of an MPI run
 // that do not print need them to exit with the same code as rank 0.
@@ -1043,7 +1045,7 @@ std::string bench_json(const Plan& plan, const std::vector<JobResult>& results, 
                    {"results", rows},
                    {"profile", {{"cases", plan.cases.size()}, {"solvers", solvers}}},
                    {"run", {{"ranks", info.ranks}, {"threads_per_rank", info.threads}, {"wall_seconds", info.wall_seconds}}}};
-  return document.dump(2) + "\n";
+  return outputs::json_text(document);
 }
 
 std::string number(double value) { return fmt::format("{:.17g}", value); }
@@ -1135,7 +1137,7 @@ plot::Drawing profile_drawing(const Plan& plan, const Analysis& a) {
       for (const auto& [tau, rho] : curves[v]) data += fmt::format("{:.17g} {:.17g}\n", tau, rho);
       data += fmt::format("{:.17g} {:.17g}\n\n\n", right, curves[v].back().second);
     }
-    const std::string name = time ? "profile_time" : "profile_evaluations";
+    const std::string name = kProfileFigures[time ? 0 : 1];
     drawing.files.emplace_back(name + ".dat", data);
     std::string commands = fmt::format(
         "set title {}\nset xlabel {}\nset ylabel {}\nset logscale x 2\nset xrange [1:{:.17g}]\nset yrange "
@@ -1156,12 +1158,25 @@ plot::Drawing profile_drawing(const Plan& plan, const Analysis& a) {
   return drawing;
 }
 
-void check_output_directory(const std::string& path, const char* flag) {
-  if (path.empty()) return;
-  const fs::path parent = fs::absolute(path).parent_path();
-  std::error_code error;
-  if (!fs::is_directory(parent, error))
-    throw InputError(fmt::format("{}: cannot write '{}': no directory '{}'", flag, path, parent.string()));
+// Every output of the bench, and the files that the cases' plugin options name (Ipopt's output_file
+// among the solver options), declared and prepared before any job runs.
+void prepare_outputs(OutputTransaction& outputs, const Settings& settings, const Plan& plan,
+                     const std::optional<plot::Options>& figures, const PluginRegistry& registry) {
+  for (const Case& c : plan.cases) {
+    outputs.add_plugin_files(registry.find(PluginKind::model, c.model).info, c.request.model_options,
+                             fmt::format("{}: model {}", c.where, c.model));
+    outputs.add_plugin_files(registry.find(PluginKind::objective, c.objective).info, c.request.objective_options,
+                             fmt::format("{}: objective {}", c.where, c.objective));
+  }
+  for (const Job& job : plan.jobs) {
+    const SolverSpec& solver = plan.solvers[job.solver_index];
+    outputs.add_plugin_files(registry.find(PluginKind::solver, solver.plugin).info, job.solver_options,
+                             fmt::format("{}: solver {}", plan.cases[job.case_index].where, solver.spec));
+  }
+  if (!settings.output.empty()) outputs.add_output(settings.output, "--output");
+  if (!settings.csv.empty()) outputs.add_output(settings.csv, "--csv");
+  if (figures) plot::declare_figures(outputs, *figures, kProfileFigures, "--plot");
+  outputs.prepare();
 }
 
 }  // namespace
@@ -1183,10 +1198,12 @@ void add_options(CLI::App& command, Settings& settings) {
   command.add_option("--jobs", settings.jobs, "worker threads (per MPI rank); default: the cores available")
       ->check(CLI::Range(1, 4096));
   command.add_flag("--quiet", settings.quiet, "no progress display");
-  command.add_option("--output", settings.output, "write the results as JSON to this file");
-  command.add_option("--csv", settings.csv, "write the results as CSV to this file");
+  command.add_option("--output", settings.output, "write the results as JSON to this file")
+      ->check(outputs::non_empty_path());
+  command.add_option("--csv", settings.csv, "write the results as CSV to this file")->check(outputs::non_empty_path());
   CLI::Option* plot = command.add_option(
-      "--plot", settings.plot_directory, "draw the performance profiles (time, evaluations) with gnuplot into this directory");
+      "--plot", settings.plot_directory, "draw the performance profiles (time, evaluations) with gnuplot into this directory")
+      ->check(outputs::non_empty_path());
   command.add_option("--plot-format", settings.plot_format, "figure format: png, svg or both (default both)")->needs(plot);
   command.add_option("--plot-size", settings.plot_size, "figure size WIDTHxHEIGHT in pixels (default 1200x800)")
       ->needs(plot);
@@ -1204,6 +1221,7 @@ int run(const Settings& settings) {
   // Phase 1, on every rank: read and check everything (and, on rank 0, the outputs' places).
   Plan plan;
   std::optional<plot::Options> figure_options;
+  OutputTransaction outputs;  // rank 0's
   std::exception_ptr failure;
   try {
     if (root) {
@@ -1214,11 +1232,10 @@ int run(const Settings& settings) {
         plot::set_size(options, settings.plot_size, "--plot-size");
         figure_options = options;
       }
-      check_output_directory(settings.output, "--output");
-      check_output_directory(settings.csv, "--csv");
     }
     plan = read_plan(settings, registry);
     if (figure_options) plot::find_gnuplot();  // before any computation, as run --plot
+    if (root) prepare_outputs(outputs, settings, plan, figure_options, registry);
   } catch (...) {
     failure = std::current_exception();
   }
@@ -1260,19 +1277,25 @@ int run(const Settings& settings) {
       const Analysis analysis = analyse(plan, results);
       RunInfo info{cluster.size(), threads,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-      std::vector<std::pair<std::string, std::string>> files;
-      if (!settings.output.empty()) files.emplace_back(settings.output, bench_json(plan, results, analysis, info));
-      if (!settings.csv.empty()) files.emplace_back(settings.csv, bench_csv(plan, results, analysis));
       std::optional<plot::Figures> figures;  // rendered before any output is written
       if (figure_options) figures.emplace(profile_drawing(plan, analysis), *figure_options);
-      write_files_atomically(files);
-      if (figures) figures->commit();
       report = bench_text(plan, results, analysis);
       if (figures) report += "\n" + figures->summary();
-      for (const auto& [path, contents] : files) report += fmt::format("wrote       {}\n", path);
+      for (const std::string* path : {&settings.output, &settings.csv})
+        if (!path->empty()) report += fmt::format("wrote       {}\n", *path);
       report += fmt::format("ran {} jobs on {} rank{} x {} thread{} in {:.2f} s\n", plan.jobs.size(), cluster.size(),
                             cluster.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      try {  // as run: when an output cannot be written at the end, the report is printed anyway
+        if (!settings.output.empty()) outputs.write(settings.output, bench_json(plan, results, analysis, info));
+        if (!settings.csv.empty()) outputs.write(settings.csv, bench_csv(plan, results, analysis));
+        if (figures) figures->write_to(outputs);
+        outputs.commit();
+      } catch (const InputError&) {
+        std::fputs(report.c_str(), stdout);
+        report.clear();
+        throw;
+      }
     } catch (...) {
       outcome = std::current_exception();
     }

@@ -1,5 +1,6 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
+#include "outputs.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -47,7 +48,8 @@ struct PlotOptions {
 
 void add_plot_options(CLI::App& command, PlotOptions& plot) {
   CLI::Option* directory = command.add_option(
-      "--plot", plot.directory, "draw force, moment and RMS figures with gnuplot into this directory");
+      "--plot", plot.directory, "draw force, moment and RMS figures with gnuplot into this directory")
+      ->check(cfw::outputs::non_empty_path());
   command.add_option("--plot-format", plot.format, "figure format: png, svg or both (default both)")
       ->needs(directory);
   command.add_option("--plot-size", plot.size, "figure size WIDTHxHEIGHT in pixels (default 1200x800)")
@@ -77,9 +79,12 @@ void add_input_options(CLI::App& command, InputOptions& input) {
                      "trajectory file (.yaml: cycloidal, quintic, via, csv or tasks; or .csv samples); default: "
                      "eq. (28), 1001 samples");
   command.add_option("--urdf-out", input.urdf_output,
-                     "write the design (run: optimized; analyze: as given) as URDF to this file");
-  command.add_option("--output", input.output, "write the result as JSON to this file");
-  command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory");
+                     "write the design (run: optimized; analyze: as given) as URDF to this file")
+      ->check(cfw::outputs::non_empty_path());
+  command.add_option("--output", input.output, "write the result as JSON to this file")
+      ->check(cfw::outputs::non_empty_path());
+  command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory")
+      ->check(cfw::outputs::non_empty_path());
   command.add_option("--plugin-path", input.plugin_path, "directory searched for plugins first (repeatable)");
 }
 
@@ -98,22 +103,30 @@ cfw::OptionAssignments assignments(const std::vector<std::string>& texts, const 
   return result;
 }
 
-// Output files, all written only once everything they hold has been computed.
-using OutputFiles = std::vector<std::pair<std::string, std::string>>;
-
-void add_csv(OutputFiles& files, const std::string& directory, const std::string& name, const cfw::Robot& robot,
-             const cfw::Trajectory& trajectory, const cfw::ReactionHistory& history) {
-  files.emplace_back((std::filesystem::path(directory) / name).string(),
-                     cfw::report::reactions_csv(robot, trajectory, history));
+std::string csv_path(const std::string& directory, const std::string& name) {
+  return (std::filesystem::path(directory) / name).string();
 }
 
-void write_outputs(const OutputFiles& files, const std::string& csv_directory) {
-  if (!csv_directory.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(csv_directory, error);
-    if (error) throw cfw::Error(fmt::format("{}: cannot create CSV directory: {}", csv_directory, error.message()));
-  }
-  cfw::write_files_atomically(files);
+// Every output of run or analyze, declared before any work (csv_names: the files of --csv DIR);
+// the caller adds the inputs the kernel does not read itself, then prepares.
+void declare_outputs(cfw::OutputTransaction& outputs, const InputOptions& input,
+                     const std::optional<cfw::plot::Options>& figures, const std::vector<std::string>& csv_names) {
+  if (!input.output.empty()) outputs.add_output(input.output, "--output");
+  if (!input.urdf_output.empty()) outputs.add_output(input.urdf_output, "--urdf-out");
+  if (!input.csv_directory.empty())
+    for (const std::string& name : csv_names) outputs.add_output(csv_path(input.csv_directory, name), "--csv", true);
+  if (figures) cfw::plot::declare_figures(outputs, *figures, cfw::plot::kReactionFigures, "--plot");
+}
+
+// The files the plugins' options name (a points file, Ipopt's output_file), by their declared roles.
+void declare_plugin_files(cfw::OutputTransaction& outputs, const cfw::PluginRegistry& registry,
+                          const cfw::OptimizationRequest& request) {
+  outputs.add_plugin_files(registry.find(cfw::PluginKind::model, request.model).info, request.model_options,
+                           "model " + request.model);
+  outputs.add_plugin_files(registry.find(cfw::PluginKind::objective, request.objective).info,
+                           request.objective_options, "objective " + request.objective);
+  outputs.add_plugin_files(registry.find(cfw::PluginKind::solver, request.solver).info, request.solver_options,
+                           "solver " + request.solver);
 }
 
 // What cfw run shows on the terminal while the solver works (--quiet, --verbose).
@@ -166,6 +179,10 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
   request.solver_options = assignments(solver_options, "--solver-opt");
   request.evaluation = cfw::parse_evaluation(evaluation, "--evaluation");
   request.time_limit = time_limit;
+  cfw::OutputTransaction outputs;
+  declare_plugin_files(outputs, registry, request);
+  declare_outputs(outputs, input, figure_request, {"original.csv", "optimized.csv"});
+  outputs.prepare();
 
   std::optional<cfw::Watchdog> watchdog;  // disarmed before any output is written
   if (time_limit > 0)
@@ -187,14 +204,6 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
                stderr);
     return exit_not_converged;
   }
-  OutputFiles files;
-  if (!input.output.empty()) files.emplace_back(input.output, cfw::report::run_json(request, result));
-  if (!input.urdf_output.empty()) files.emplace_back(input.urdf_output, cfw::to_urdf(result.optimized_robot));
-  if (!input.csv_directory.empty()) {
-    add_csv(files, input.csv_directory, "original.csv", request.robot, request.trajectory, result.original_history);
-    add_csv(files, input.csv_directory, "optimized.csv", result.optimized_robot, request.trajectory,
-            result.optimized_history);
-  }
   std::optional<cfw::plot::Figures> figures;  // rendered before any output is written
   if (figure_request) {
     cfw::plot::Data data{request.trajectory.time, result.moment_mode, {}};
@@ -202,9 +211,20 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
     data.series.push_back(cfw::plot::series("optimized", result.optimized_history, result.moment_mode));
     figures.emplace(data, *figure_request);
   }
-  write_outputs(files, input.csv_directory);
-  if (figures) figures->commit();
-  std::fputs(cfw::report::run_text(request, result).c_str(), stdout);
+  cfw::outputs::write_then_report(
+      outputs,
+      [&] {
+        if (!input.output.empty()) outputs.write(input.output, cfw::report::run_json(request, result));
+        if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(result.optimized_robot));
+        if (!input.csv_directory.empty()) {
+          outputs.write(csv_path(input.csv_directory, "original.csv"),
+                        cfw::report::reactions_csv(request.robot, request.trajectory, result.original_history));
+          outputs.write(csv_path(input.csv_directory, "optimized.csv"),
+                        cfw::report::reactions_csv(result.optimized_robot, request.trajectory, result.optimized_history));
+        }
+        if (figures) figures->write_to(outputs);
+      },
+      cfw::report::run_text(request, result));
   if (figures) std::fputs(figures->summary().c_str(), stdout);
   return exit_success;
 }
@@ -213,21 +233,28 @@ int analyze_command(const InputOptions& input, const PlotOptions& plot) {
   const std::optional<cfw::plot::Options> figure_request = requested_figures(plot);
   const cfw::Robot robot = load_robot(input);
   const cfw::Trajectory trajectory = load_trajectory(input, robot);
+  cfw::OutputTransaction outputs;
+  declare_outputs(outputs, input, figure_request, {"reactions.csv"});
+  outputs.prepare();
   const cfw::ReactionHistory history = cfw::reaction_history(robot, trajectory);
   const cfw::RmsTable rms = cfw::rms_table(history);
-  OutputFiles files;
-  if (!input.output.empty()) files.emplace_back(input.output, cfw::report::analysis_json(robot, trajectory, rms));
-  if (!input.urdf_output.empty()) files.emplace_back(input.urdf_output, cfw::to_urdf(robot));
-  if (!input.csv_directory.empty()) add_csv(files, input.csv_directory, "reactions.csv", robot, trajectory, history);
   // No moment mode here: the full moment, the paper's |n| (cfw plot --moment constraint re-draws).
   std::optional<cfw::plot::Figures> figures;
   if (figure_request)
     figures.emplace(cfw::plot::Data{trajectory.time, cfw::MomentMode::full,
                                     {cfw::plot::series("original", history, cfw::MomentMode::full)}},
                     *figure_request);
-  write_outputs(files, input.csv_directory);
-  if (figures) figures->commit();
-  std::fputs(cfw::report::analysis_text(robot, trajectory, rms).c_str(), stdout);
+  cfw::outputs::write_then_report(
+      outputs,
+      [&] {
+        if (!input.output.empty()) outputs.write(input.output, cfw::report::analysis_json(robot, trajectory, rms));
+        if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(robot));
+        if (!input.csv_directory.empty())
+          outputs.write(csv_path(input.csv_directory, "reactions.csv"),
+                        cfw::report::reactions_csv(robot, trajectory, history));
+        if (figures) figures->write_to(outputs);
+      },
+      cfw::report::analysis_text(robot, trajectory, rms));
   if (figures) std::fputs(figures->summary().c_str(), stdout);
   return exit_success;
 }
@@ -238,9 +265,11 @@ int plot_command(const std::string& csv_directory, const std::string& output, co
       figure_options(output.empty() ? csv_directory : output, plot, "--format", "--size");
   const cfw::plot::Data data = cfw::plot::read_csv_directory(
       csv_directory, moment == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full);
-  cfw::plot::Figures figures(data, options);
-  figures.commit();
-  std::fputs(figures.summary().c_str(), stdout);
+  cfw::OutputTransaction outputs;
+  cfw::plot::declare_figures(outputs, options, cfw::plot::kReactionFigures, "--output");
+  outputs.prepare();
+  const cfw::plot::Figures figures(data, options);
+  cfw::outputs::write_then_report(outputs, [&] { figures.write_to(outputs); }, figures.summary());
   return exit_success;
 }
 
@@ -287,6 +316,7 @@ int help_command(const CLI::App& app, const std::string& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cfw::handle_termination_signals();  // before any thread starts
   CLI::App app{"cfw: joint reaction forces of serial manipulators, and link mass designs that minimise them"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cfw 0.1.0");
@@ -328,8 +358,10 @@ int main(int argc, char** argv) {
 
   CLI::App* plot = app.add_subcommand("plot", "re-draw the figures from the CSV files of run/analyze --csv DIR");
   plot->add_option("--csv", plot_csv, "directory with original.csv and optimized.csv (run) or reactions.csv (analyze)")
-      ->required();
-  plot->add_option("--output", plot_output, "directory the figures go to (default: the --csv directory)");
+      ->required()
+      ->check(cfw::outputs::non_empty_path());
+  plot->add_option("--output", plot_output, "directory the figures go to (default: the --csv directory)")
+      ->check(cfw::outputs::non_empty_path());
   plot->add_option("--format", plot_plot.format, "figure format: png, svg or both (default both)");
   plot->add_option("--size", plot_plot.size, "figure size WIDTHxHEIGHT in pixels (default 1200x800)");
   plot->add_option("--moment", plot_moment, "moment magnitude: full (default) or constraint, as the run's objective")

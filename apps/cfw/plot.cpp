@@ -326,27 +326,42 @@ void run_gnuplot(const std::string& gnuplot, const std::string& directory, const
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::string arg0 = "gnuplot", arg1 = script_name;
   char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  // cfw blocks SIGINT and SIGTERM for its signal thread (handle_termination_signals); gnuplot gets
+  // them unblocked, and is registered so that a signal to cfw ends it too.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t no_signals;
+  sigemptyset(&no_signals);
+  posix_spawnattr_setsigmask(&attributes, &no_signals);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv, environ);
+  const int spawned = posix_spawn(&pid, gnuplot.c_str(), &actions, &attributes, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (spawned != 0) throw PlotError(fmt::format("cannot run gnuplot ({}): {}", gnuplot, std::strerror(spawned)));
+  register_child(pid);
 
   const auto deadline = std::chrono::steady_clock::now() + kGnuplotTimeout;
   int status = 0;
   for (;;) {
     const pid_t waited = ::waitpid(pid, &status, WNOHANG);
     if (waited == pid) break;
-    if (waited < 0 && errno != EINTR)
-      throw PlotError(fmt::format("cannot wait for gnuplot ({}): {}", gnuplot, std::strerror(errno)));
+    if (waited < 0 && errno != EINTR) {
+      const int failure = errno;
+      forget_child(pid);
+      throw PlotError(fmt::format("cannot wait for gnuplot ({}): {}", gnuplot, std::strerror(failure)));
+    }
     if (std::chrono::steady_clock::now() > deadline) {
       ::kill(pid, SIGKILL);
       while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
       }
+      forget_child(pid);
       throw PlotError(
           fmt::format("gnuplot ({}) did not finish within {} s and was killed", gnuplot, kGnuplotTimeout.count()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  forget_child(pid);
   std::string messages;
   try {
     messages = read_text_file(log, "gnuplot log");
@@ -378,8 +393,8 @@ std::string attribute(const std::string& tag, const std::string& name) {
   return "";
 }
 
-// Throws PlotError unless `path` is a whole PNG / SVG of the requested size.
-void check_figure(const fs::path& path, const Options& options) {
+// The figure at `path`; throws PlotError unless it is a whole PNG / SVG of the requested size.
+std::string checked_figure(const fs::path& path, const Options& options) {
   const std::string name = path.filename().string();
   std::error_code error;
   if (!fs::is_regular_file(path, error) || fs::file_size(path, error) == 0)
@@ -409,6 +424,7 @@ void check_figure(const fs::path& path, const Options& options) {
       throw PlotError(fmt::format("gnuplot wrote {} with another size than the requested {}x{}", name, options.width,
                                   options.height));
   }
+  return text;
 }
 
 int parse_pixels(std::string_view text, const std::string& whole, const char* flag) {
@@ -515,116 +531,94 @@ std::string find_gnuplot() {
                   search.empty() ? "empty" : search));
 }
 
-std::vector<std::string> figure_names(const Options& options) {
+std::vector<std::string> figure_names(const Options& options, const std::vector<std::string>& stems) {
   std::vector<std::string> names;
   for (const char* extension : {"png", "svg"}) {
     if ((extension[0] == 'p' && !options.png) || (extension[0] == 's' && !options.svg)) continue;
-    for (const char* figure : {"force", "moment", "rms"}) names.push_back(fmt::format("{}.{}", figure, extension));
+    for (const std::string& stem : stems) names.push_back(fmt::format("{}.{}", stem, extension));
   }
   return names;
 }
 
+std::vector<std::string> figure_paths(const Options& options, const std::vector<std::string>& stems) {
+  std::vector<std::string> paths;
+  for (const std::string& name : figure_names(options, stems))
+    paths.push_back((fs::path(options.directory) / name).string());
+  return paths;
+}
+
+void declare_figures(OutputTransaction& outputs, const Options& options, const std::vector<std::string>& stems,
+                     const std::string& what) {
+  for (const std::string& path : figure_paths(options, stems)) outputs.add_output(path, what, true);
+}
+
 Figures::Figures(const Data& data, const Options& options)
-    : shown_directory_(options.directory), names_(figure_names(options)) {
+    : shown_directory_(options.directory), paths_(figure_paths(options, kReactionFigures)) {
   const std::string gnuplot = find_gnuplot();
   if (data.series.empty() || data.joint_count() == 0 || data.time.size() < 2)
     throw Error("internal error: nothing to plot");
-  open(options);
-  try {
-    render({{"curves.dat", curves_data(data)},
-            {"rms_force.dat", rms_data(data, true)},
-            {"rms_moment.dat", rms_data(data, false)},
-            {"figures.gp", script(data, options)}},
-           options, gnuplot);
-  } catch (...) {  // a constructor that throws gets no destructor call
-    discard();
-    throw;
-  }
+  render({{"curves.dat", curves_data(data)},
+          {"rms_force.dat", rms_data(data, true)},
+          {"rms_moment.dat", rms_data(data, false)},
+          {"figures.gp", script(data, options)}},
+         options, gnuplot);
 }
 
 Figures::Figures(const Drawing& drawing, const Options& options) : shown_directory_(options.directory) {
   const std::string gnuplot = find_gnuplot();
   if (drawing.figures.empty()) throw Error("internal error: nothing to plot");
-  for (const char* extension : {"png", "svg"})
-    if ((extension[0] == 'p' && options.png) || (extension[0] == 's' && options.svg))
-      for (const auto& figure : drawing.figures) names_.push_back(fmt::format("{}.{}", figure.first, extension));
-  open(options);
-  try {
-    std::vector<std::pair<std::string, std::string>> files = drawing.files;
-    files.emplace_back("figures.gp", script("# written by cfw\n", drawing.figures, options));
-    render(files, options, gnuplot);
-  } catch (...) {
-    discard();
-    throw;
-  }
+  std::vector<std::string> stems;
+  for (const auto& figure : drawing.figures) stems.push_back(figure.first);
+  paths_ = figure_paths(options, stems);
+  std::vector<std::pair<std::string, std::string>> files = drawing.files;
+  files.emplace_back("figures.gp", script("# written by cfw\n", drawing.figures, options));
+  render(files, options, gnuplot);
 }
 
-void Figures::open(const Options& options) {
+// In a temporary directory inside the figure directory (prepared by the OutputTransaction), removed
+// before this returns or throws, and by a signal meanwhile (with gnuplot ended).
+void Figures::render(const std::vector<std::pair<std::string, std::string>>& files, const Options& options,
+                     const std::string& gnuplot) {
   std::error_code error;
   fs::path directory = fs::absolute(options.directory, error).lexically_normal();
   if (!directory.has_filename()) directory = directory.parent_path();  // "fig/"
-  directory_ = directory.string();
-  if (!fs::is_directory(directory, error)) {
-    // Remember the outermost directory this creates, to remove what it created if it fails.
-    fs::path outermost = directory;
-    while (outermost.has_relative_path() && !fs::exists(outermost.parent_path(), error))
-      outermost = outermost.parent_path();
-    created_root_ = outermost.string();
-    created_directory_ = fs::create_directories(directory, error);
-    if (error || !fs::is_directory(directory))
-      throw PlotError(fmt::format("{}: cannot create the figure directory: {}", options.directory,
-                                  error ? error.message() : "not a directory"));
-  }
-}
-
-void Figures::render(const std::vector<std::pair<std::string, std::string>>& files, const Options& options,
-                     const std::string& gnuplot) {
-  const fs::path directory(directory_);
   std::string pattern = (directory / ".cfw-plot-XXXXXX").string();
   if (::mkdtemp(pattern.data()) == nullptr)
     throw PlotError(fmt::format("{}: cannot create a temporary directory for the figures: {}", options.directory,
                                 std::strerror(errno)));
-  temporary_ = pattern;
-  const fs::path temporary(temporary_);
+  register_temporary(pattern, TemporaryKind::tree);
+  struct Removed {
+    std::string path;
+    ~Removed() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+      forget_temporary(path);
+    }
+  } removed{pattern};
+  const fs::path temporary(pattern);
   try {
-    std::vector<std::pair<std::string, std::string>> paths;
-    for (const auto& [name, contents] : files) paths.emplace_back((temporary / name).string(), contents);
-    write_files_atomically(paths);
-  } catch (const Error& e) {
+    OutputTransaction script_files;  // private to this directory (mode 0700)
+    for (const auto& [name, contents] : files) script_files.add_output((temporary / name).string(), name);
+    script_files.prepare();
+    for (const auto& [name, contents] : files) script_files.write((temporary / name).string(), contents);
+    script_files.commit();
+  } catch (const InputError& e) {
     throw PlotError(e.what());
   }
-  run_gnuplot(gnuplot, temporary_, "figures.gp", (temporary / "gnuplot.log").string());
-  for (const auto& name : names_) check_figure(temporary / name, options);
-}
-
-Figures::~Figures() { discard(); }
-
-void Figures::discard() noexcept {
-  std::error_code error;
-  if (!temporary_.empty()) fs::remove_all(temporary_, error);
-  temporary_.clear();
-  if (!committed_ && created_directory_)  // each only if still empty
-    for (fs::path created = directory_; fs::remove(created, error) && created.string() != created_root_;)
-      created = created.parent_path();
-  created_directory_ = false;
-}
-
-void Figures::commit() {
-  if (committed_) return;
-  const fs::path temporary(temporary_), directory(directory_);
-  for (const auto& name : names_) {
-    std::error_code error;
-    fs::rename(temporary / name, directory / name, error);
-    if (error)
-      throw PlotError(
-          fmt::format("{}: cannot move the figure into place: {}", (directory / name).string(), error.message()));
+  run_gnuplot(gnuplot, pattern, "figures.gp", (temporary / "gnuplot.log").string());
+  for (const std::string& path : paths_) {
+    const fs::path drawn = temporary / fs::path(path).filename();
+    contents_.push_back(checked_figure(drawn, options));
   }
-  committed_ = true;
+}
+
+void Figures::write_to(OutputTransaction& outputs) const {
+  for (std::size_t i = 0; i < paths_.size(); ++i) outputs.write(paths_[i], contents_[i]);
 }
 
 std::string Figures::summary() const {
   std::string list;
-  for (const auto& name : names_) list += (list.empty() ? "" : ", ") + name;
+  for (const auto& path : paths_) list += (list.empty() ? "" : ", ") + fs::path(path).filename().string();
   return fmt::format("figures     {} in {}\n", list, shown_directory_);
 }
 

@@ -5,6 +5,7 @@
 
 #include <cfw/dynamics.hpp>
 #include <cfw/error.hpp>
+#include <cfw/io.hpp>
 #include <cfw/trajectory.hpp>
 #include <string>
 #include <utility>
@@ -52,8 +53,15 @@ void set_size(Options& options, const std::string& size, const char* flag);
 // gnuplot's absolute path, searched on PATH as execvp does; PlotError when there is none.
 std::string find_gnuplot();
 
-// The figure file names for `options`: force, moment and rms, each .png and/or .svg.
-std::vector<std::string> figure_names(const Options& options);
+// The figures of run, analyze and plot: force, moment and rms.
+inline const std::vector<std::string> kReactionFigures{"force", "moment", "rms"};
+
+// The figure file names of `stems` in the requested formats (force.png, ...), and their paths in
+// options.directory; declare_figures adds those paths to `outputs` (their directory created).
+std::vector<std::string> figure_names(const Options& options, const std::vector<std::string>& stems);
+std::vector<std::string> figure_paths(const Options& options, const std::vector<std::string>& stems);
+void declare_figures(OutputTransaction& outputs, const Options& options, const std::vector<std::string>& stems,
+                     const std::string& what);
 
 // Figures of one's own drawn the same way (cfw bench's performance profiles): data files written
 // beside the script, and per figure its name (no extension) and the gnuplot commands that draw it
@@ -63,32 +71,26 @@ struct Drawing {
   std::vector<std::pair<std::string, std::string>> figures;  // name, gnuplot commands
 };
 
-// Renders every figure into a temporary directory inside options.directory (created if needed):
-// gnuplot runs without a shell, on a script and data written there, its exit status, stderr and
-// output files checked. commit() renames the figures into place; without it, the destructor
-// leaves no trace (the temporary directory, and the directories it created, removed).
+// Renders every figure, once the figure directory is prepared (declare_figures, then
+// OutputTransaction::prepare), in a temporary directory DIR/.cfw-plot-XXXXXX: gnuplot runs without
+// a shell, on a script and data written there, its exit status, stderr and output files checked;
+// the figures are kept in memory and the directory removed. write_to() hands them to the
+// transaction that commits them with the command's other outputs.
 class Figures {
  public:
   Figures(const Data& data, const Options& options);
   Figures(const Drawing& drawing, const Options& options);
-  ~Figures();
-  Figures(const Figures&) = delete;
-  Figures& operator=(const Figures&) = delete;
 
-  void commit();
-  const std::vector<std::string>& names() const { return names_; }
+  void write_to(OutputTransaction& outputs) const;
   // One line for the report: where the figures went.
   std::string summary() const;
 
  private:
-  void open(const Options& options);
   void render(const std::vector<std::pair<std::string, std::string>>& files, const Options& options,
               const std::string& gnuplot);
-  void discard() noexcept;
 
-  std::string shown_directory_, directory_, created_root_, temporary_;
-  std::vector<std::string> names_;
-  bool created_directory_ = false, committed_ = false;
+  std::string shown_directory_;
+  std::vector<std::string> paths_, contents_;
 };
 
 }  // namespace cfw::plot

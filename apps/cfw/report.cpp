@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "outputs.hpp"
+
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
@@ -185,7 +187,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
       // The only fields that differ between two runs of the same command (README "Determinism").
       {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
-  return document.dump(2) + "\n";
+  return outputs::json_text(document);
 }
 
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
@@ -210,7 +212,7 @@ std::string analysis_json(const Robot& robot, const Trajectory& trajectory, cons
         {"moment_constraint", to_json(rms.moment_constraint)},
         {"torque", to_json(rms.effort)}}},
   };
-  return document.dump(2) + "\n";
+  return outputs::json_text(document);
 }
 
 std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, const ReactionHistory& history) {

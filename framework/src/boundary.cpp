@@ -1,5 +1,6 @@
 // The kernel's boundary with plugins (cfw/boundary.hpp).
 #include <cfw/boundary.hpp>
+#include <cfw/io.hpp>
 
 #include <fmt/format.h>
 
@@ -62,6 +63,7 @@ Watchdog::Watchdog(double seconds, int exit_code, std::string what) {
     message += "no output written\n";
     std::fputs(message.c_str(), stderr);
     std::fflush(stderr);
+    remove_temporaries();   // the outputs' temporaries, prepared before the solve
     std::_Exit(exit_code);  // the stuck call cannot be interrupted; nothing has been written yet
   });
 }

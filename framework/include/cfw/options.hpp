@@ -10,12 +10,17 @@ namespace cfw {
 
 enum class OptionType { boolean, integer, real, text, choice, real_list };
 
+// A text option that names a file the plugin (or its back-end) reads or writes: the kernel checks
+// it against every output before any work (OutputTransaction::add_plugin_files).
+enum class FileRole { none, input, output };
+
 struct OptionSpec {
   std::string name;
   OptionType type = OptionType::text;
   std::string default_value;         // as the user would write it
   std::string help;
   std::vector<std::string> choices;  // for OptionType::choice
+  FileRole file = FileRole::none;
 };
 
 std::string to_string(OptionType type);

@@ -32,7 +32,8 @@ namespace cfw {
 // joint placements (URDF, modified DH).
 // Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time
 // limit, fault and best-point members, SolverSummary::working_set_rows.
-inline constexpr std::uint32_t kPluginApiVersion = 3;
+// Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name).
+inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };
 std::string to_string(PluginKind kind);
@@ -42,6 +43,8 @@ struct PluginInfo {
   std::string name, version, summary;
   std::vector<OptionSpec> options;
   std::string native_option_prefix;  // e.g. "ipopt": keys "ipopt.*" pass to the back-end
+  // Back-end keys (without the prefix) that name files, with their FileRole: "output_file".
+  std::vector<std::pair<std::string, FileRole>> native_file_options{};
 };
 
 struct PluginDescriptor {

@@ -18,7 +18,8 @@ class CloudModel final : public cfw::point_set::PointSetModel {
     using cfw::OptionType;
     std::vector<cfw::OptionSpec> options{
         {"points", OptionType::text, "",
-         "YAML file of each link's point positions in its frame L_i, m (required; format in README.md, Models)", {}}};
+         "YAML file of each link's point positions in its frame L_i, m (required; format in README.md, Models)", {},
+         cfw::FileRole::input}};
     for (auto& spec : cfw::point_set::mass_options()) options.push_back(spec);
     return {cfw::PluginKind::model, "cloud", "1.0.0",
             "point masses at user-given positions per link (points=FILE); starts from the least-norm equimomental masses",

@@ -42,7 +42,8 @@ class CounterweightModel final : public cfw::Model {
             {{"mounts", OptionType::text, "",
               "YAML file of each link's mounting positions in its frame L_i, m (required; the cloud model's format, "
               "a link may have none)",
-              {}},
+              {},
+              cfw::FileRole::input},
              {"budget", OptionType::real_list, "",
               "added mass allowed per link, kg, >= 0 (required): one value for every link or one per link", {}}},
             ""};

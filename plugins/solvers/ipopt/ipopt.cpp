@@ -283,7 +283,9 @@ class IpoptSolver : public cfw::Solver {
              // and the iterates can diverge; a small push keeps the start where it is.
              {"bound_push", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (absolute)", {}},
              {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {}}},
-            "ipopt"};
+            "ipopt",
+            // Ipopt's pass-through options that name files: it truncates output_file when it starts.
+            {{"output_file", cfw::FileRole::output}, {"option_file_name", cfw::FileRole::input}}};
   }
 
   // Every option is checked against Ipopt's registry here, so that a bad one fails before solving.

@@ -1,0 +1,2 @@
+cases:
+  - {name: a, model: sevenpoint, objective: rms}
