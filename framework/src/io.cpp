@@ -83,18 +83,19 @@ struct Temporary {
 };
 
 // Held by the signal thread from the signal to _exit, and by commit() while it renames: a signal
-// during a commit waits for it to finish.
+// during a commit waits for it to finish. Never destroyed: the signal thread may still use them
+// while the main thread runs the static destructors at exit.
 std::mutex& cleanup_mutex() {
-  static std::mutex mutex;
-  return mutex;
+  static auto* mutex = new std::mutex;
+  return *mutex;
 }
 std::vector<Temporary>& temporaries() {
-  static std::vector<Temporary> list;
-  return list;
+  static auto* list = new std::vector<Temporary>;
+  return *list;
 }
 std::vector<pid_t>& children() {
-  static std::vector<pid_t> list;
-  return list;
+  static auto* list = new std::vector<pid_t>;
+  return *list;
 }
 
 void forget_temporary_locked(const std::string& path) {
