@@ -180,7 +180,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
     check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
     const std::string fixtures = CFW_FIXTURE_DIR;
     check_refused("run --model wrong_api --objective rms --solver ipopt --plugin-path " + fixtures + "/wrong_api", 3,
-                  "cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3");
+                  "cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4");
     check_refused("run --model no_descriptor --objective rms --solver ipopt --plugin-path " + fixtures + "/no_descriptor",
                   3, "cfw_model_no_descriptor.so: not a cfw plugin");
     check_refused("run --model sevenpoint --objective rms --solver fakeipopt --plugin-path " + fixtures + "/spoof", 3,

@@ -39,7 +39,7 @@ TEST_CASE("plugins: unknown names list what is available") {
 
 TEST_CASE("plugins: files that cannot be used are refused by name, when asked for") {
   CHECK_THROWS_WITH_AS(PluginRegistry({fixture("wrong_api")}).create_model("wrong_api", {}),
-                       doctest::Contains("cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3"),
+                       doctest::Contains("cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4"),
                        PluginError);
   CHECK_THROWS_WITH_AS(PluginRegistry({fixture("no_descriptor")}).list(PluginKind::model),
                        doctest::Contains("cfw_model_no_descriptor.so: not a cfw plugin (no cfw_plugin_descriptor symbol)"),

@@ -1,6 +1,8 @@
 #include "report.hpp"
 
 #include <cfw/error.hpp>
+#include "outputs.hpp"
+
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
@@ -203,7 +205,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
       // The only fields that differ between two runs of the same command (README "Determinism").
       {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
-  return document.dump(2) + "\n";
+  return outputs::json_text(document);
 }
 
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
@@ -228,7 +230,7 @@ std::string analysis_json(const Robot& robot, const Trajectory& trajectory, cons
         {"moment_constraint", to_json(rms.moment_constraint)},
         {"torque", to_json(rms.effort)}}},
   };
-  return document.dump(2) + "\n";
+  return outputs::json_text(document);
 }
 
 std::string reactions_csv(const Robot& robot, const Trajectory& trajectory, const ReactionHistory& history) {
