@@ -115,7 +115,9 @@ for example in "${examples[@]}"; do expect 0 cmake --install "$work/build/$examp
 for plugin in cfw_model_scaled_links cfw_objective_peak_moment cfw_solver_gradient_descent; do
   [[ -e $plugins/$plugin.so ]] || fail "$plugin.so was not installed in $plugins"
   # Outside cfw's prefix, a plugin records the libdir of the cfw it was built against.
-  ldd "$plugins/$plugin.so" | grep -qF "libcfw.so.0 => $prefix/lib/libcfw.so.0" || fail "$plugin.so does not resolve libcfw in $prefix"
+  # grep reads all of ldd's output: with -q it may exit first, and pipefail then sees ldd's SIGPIPE.
+  ldd "$plugins/$plugin.so" | grep -F "libcfw.so.0 => $prefix/lib/libcfw.so.0" > /dev/null ||
+    fail "$plugin.so does not resolve libcfw in $prefix"
 done
 
 expect 0 "$source_dir/scripts/check_runpath.sh" "$third"
