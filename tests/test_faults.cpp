@@ -259,10 +259,11 @@ TEST_CASE("faults: ipopt and nlopt stop by themselves at Problem's time limit wi
   const PluginRegistry registry;
   for (const std::string solver : {"ipopt", "nlopt"}) {
     INFO(solver);
+    const std::shared_ptr<Solver> instance = registry.create_solver(solver, {});  // loading is not the solve's time
     const auto start = std::chrono::steady_clock::now();
     // Only the solver's own limit: cfw's stop is never reached.
     problem.set_time_limit(start + std::chrono::milliseconds(200), std::chrono::steady_clock::time_point::max());
-    const SolverSummary summary = registry.create_solver(solver, {})->solve(problem);
+    const SolverSummary summary = instance->solve(problem);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     INFO(summary.full());
     CHECK(summary.status == SolverStatus::time_limit);
