@@ -76,7 +76,7 @@ std::string message_of(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
   } catch (const std::exception& e) {
-    return e.what();
+    return printable(e.what());  // a job's failure, printed and written: the plugin's text escaped
   } catch (...) {
     return "unknown exception";
   }
