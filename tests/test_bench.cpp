@@ -323,9 +323,35 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
     CHECK_FALSE(fs::exists(dir / "out.json"));
   }
   SUBCASE("time limit") {
-    refused(one_case + "    time_limit: 0\n", "", 2, bad + ":5: cases[0].time_limit: expected a number of seconds > 0, got '0'");
-    refused(one_case + "    time_limit: soon\n", "", 2,
-            bad + ":5: cases[0].time_limit: expected a number of seconds > 0, got 'soon'");
+    const std::string expected = bad + ":5: cases[0].time_limit: expected a number of seconds > 0 (.inf: no limit), got ";
+    refused(one_case + "    time_limit: 0\n", "", 2, expected + "'0'");
+    refused(one_case + "    time_limit: -1\n", "", 2, expected + "'-1'");
+    refused(one_case + "    time_limit: .nan\n", "", 2, expected + "'.nan'");
+    refused(one_case + "    time_limit: soon\n", "", 2, expected + "'soon'");
+  }
+  SUBCASE("a NaN --tolerance is refused, not the default") {
+    refused(one_case, "--tolerance nan", 2, "--tolerance: expected a number, got 'nan' (not a number)");
+    refused(one_case, "--tolerance -1", 2, "--tolerance: must be >= 0, got -1");
+  }
+  SUBCASE("overflowing reactions are caught at input, naming the field") {
+    test::write_file(dir / "heavy.yaml", "gravity: [0, 0, -1e300]\nlinks:\n  - {a: 0.5, b: 0.1, alpha: 90, mass: 2, "
+                                          "com: [-0.25, 0, 0], inertia: {xx: 0.01, yy: 0.05, zz: 0.05}}\n");
+    refused("cases:\n  - name: a\n    robot: heavy.yaml\n    model: sevenpoint\n    objective: rms\n", "", 2,
+            (dir / "heavy.yaml").string() + ": gravity (0 0 -1e+300) m/s^2: the joint reactions at t = 0 s (sample 1) "
+            "are too large for doubles");
+  }
+  SUBCASE("a duplicate key, a directory and a device are refused") {
+    refused("cases:\n  - name: a\n    model: sevenpoint\n    model_options: {}\n    objective: rms\n"
+            "    model_options: {nonnegative: true}\n",
+            "", 2, bad + ":6: cases[0].model_options: duplicate key 'model_options' (first given at line 4)");
+    for (const std::string input : {dir.string(), std::string("/dev/zero")}) {
+      const test::CommandResult r = test::run_cli("bench " + quoted(input) + " --output " + quoted(dir / "out.json"));
+      INFO(r.output);
+      CHECK(r.exit_code == 2);
+      CHECK(r.output.find(input + (input == "/dev/zero" ? ": is not a regular file" : ": is a directory")) !=
+            std::string::npos);
+      CHECK_FALSE(fs::exists(dir / "out.json"));
+    }
   }
   SUBCASE("repetitions and tolerance") {
     refused("repetitions: 0\n" + one_case, "", 2, bad + ":1: repetitions: expected a whole number of at least 1, got '0'");
@@ -374,6 +400,22 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
   SUBCASE("a job that cannot be set up names its case and solver") {
     refused("cases:\n  - name: a\n    model: sevenpoint\n    model_options: {mass_min_factor: 6}\n    objective: rms\n",
             "--solvers ipopt", 2, bad + ":2: cases[0] (a), solver ipopt: linear constraint 0 (link1 total mass");
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench: a time_limit of .inf or 1e19 is no limit (it overflowed into an instant one)") {
+  const fs::path dir = test::fresh_directory("bench_no_limit");
+  for (const std::string limit : {".inf", "1e19", "1e10"}) {
+    test::write_file(dir / "cases.yaml", "solvers: [ipopt]\ncases:\n  - name: a\n    model: sevenpoint\n    objective: "
+                                         "rms\n    time_limit: " + limit + "\n");
+    const test::CommandResult r = test::run_cli("bench " + quoted(dir / "cases.yaml") + " --repetitions 1 --quiet "
+                                                "--output " + quoted(dir / "out.json"));
+    INFO(limit << "\n" << r.output);
+    REQUIRE(r.exit_code == 0);
+    const nlohmann::json json = test::read_json(dir / "out.json");
+    CHECK(json["results"][0]["status"] == "converged");
+    CHECK(json["results"][0]["solved"] == true);
   }
   fs::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <sys/stat.h>
 
 using namespace cfw;
 namespace fs = std::filesystem;
@@ -144,6 +145,49 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
   SUBCASE("a solver that does not converge") {
     check_refused(kRun + " --solver-opt max_iter=2", 4, "did not converge (iteration_limit); best point found");
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: --time-limit takes every positive value up to inf (huge: no limit) and refuses nan and non-positive") {
+  // 1e10..1e18 overflowed chrono's nanoseconds into an instant limit (exit 4), 1e19 and more made
+  // the watchdog spin at 100 % CPU, and nan was taken as no limit.
+  for (const std::string limit : {"1e10", "1e19", "1e300", "inf"}) {
+    const fs::path dir = test::fresh_directory("time_limit");
+    const test::CommandResult r = test::run_cli(kRun + " --quiet --time-limit " + limit + " --output " + quoted(dir / "r.json"));
+    INFO(limit << "\n" << r.output);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(dir / "r.json"));
+    fs::remove_all(dir);
+  }
+  check_refused(kRun + " --time-limit nan", 2, "--time-limit: expected a number, got 'nan' (not a number)");
+  check_refused(kRun + " --time-limit 0", 2, "--time-limit: must be > 0, got 0");
+  check_refused(kRun + " --time-limit -1", 2, "--time-limit: must be > 0, got -1");
+}
+
+TEST_CASE("cli: run refuses inputs whose reactions overflow at load, naming the field, not the objective plugin") {
+  const fs::path dir = test::fresh_directory("cli_overflow");
+  test::write_file(dir / "heavy.yaml", puma_with("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e300]"));
+  check_refused(kRun + " --robot " + quoted(dir / "heavy.yaml"), 2,
+                (dir / "heavy.yaml").string() + ": gravity (0 0 -1e+300) m/s^2: the joint reactions at t = 0 s (sample 1) "
+                "are too large for doubles");
+  test::write_file(dir / "fast.yaml", "type: cycloidal\nperiod: 1e-100\n");
+  check_refused(kRun + " --trajectory " + quoted(dir / "fast.yaml"), 2,
+                (dir / "fast.yaml").string() + ": the motion (velocities up to 6.2e+95, accelerations up to 1.24e+199 in "
+                "joint units): the joint reactions at t = 1.0000000000000001e-103 s (sample 2) are too large for doubles");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: a directory, a FIFO or a device as an input file is refused at once, naming it") {
+  const fs::path dir = test::fresh_directory("cli_not_files");
+  const fs::path fifo = dir / "fifo.yaml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // opened without O_NONBLOCK, it waited for a writer forever
+  check_refused("analyze --robot " + quoted(fifo), 2, fifo.string() + ": is not a regular file (a device, FIFO or socket)");
+  check_refused("analyze --robot /dev/zero", 2, "/dev/zero: is not a regular file (a device, FIFO or socket); expected a "
+                "robot file");
+  check_refused("analyze --robot " + quoted(dir), 2, dir.string() + ": is a directory; expected a robot file");
+  check_refused("analyze --trajectory " + quoted(dir), 2, dir.string() + ": is a directory; expected a trajectory file");
+  check_refused("run --model cloud --model-opt points=/dev/zero --objective rms --solver ipopt", 2,
+                "model cloud: /dev/zero: is not a regular file");
   fs::remove_all(dir);
 }
 

@@ -45,6 +45,17 @@ TEST_CASE("options: unknown keys and bad values are errors that help") {
                        OptionError);
 }
 
+TEST_CASE("options: a plugin's own default that does not parse is the plugin's fault, not the user's") {
+  std::vector<OptionSpec> specs = kSpecs;
+  specs[0].default_value = "1e-8x";
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", specs, {}),
+                       "solver x: the plugin's declared default of option tol ('1e-8x') is invalid: expected a finite "
+                       "number (a bug in the plugin, not in the options given)",
+                       PluginError);
+  specs[0].default_value = "";  // no default: a required option, read only when given
+  CHECK_NOTHROW(Options::parse("solver x", specs, {}));
+}
+
 TEST_CASE("options: back-end keys pass through under the plugin's prefix") {
   const Options o = Options::parse("solver ipopt", kSpecs, {{"ipopt.mu_init", "0.1"}, {"tol", "1"}}, "ipopt");
   REQUIRE(o.native().size() == 1);

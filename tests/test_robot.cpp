@@ -1,6 +1,7 @@
 #include "support.hpp"
 
 #include <cfw/error.hpp>
+#include <cfw/io.hpp>
 #include <cfw/robot.hpp>
 
 #include <doctest/doctest.h>
@@ -61,6 +62,48 @@ TEST_CASE("robot: file errors name the file, line and field") {
                        "one.yaml:6: links[0].joint: expected revolute or prismatic, got 'spherical'", InputError);
   CHECK_THROWS_WITH_AS(parse_robot("links: [\n", "bad.yaml"), doctest::Contains("bad.yaml:2: malformed YAML"), InputError);
   CHECK_THROWS_AS(load_robot("/nonexistent/robot.yaml"), InputError);
+}
+
+TEST_CASE("robot: a key given twice is refused naming both lines, at any depth") {
+  // yaml-cpp keeps the first silently: mass 2 here, whatever the second says.
+  CHECK_THROWS_WITH_AS(parse_robot(replaced(kOneLink, "    mass: 2.0\n", "    mass: 2.0\n    mass: 99\n"), "one.yaml"),
+                       "one.yaml:12: links[0].mass: duplicate key 'mass' (first given at line 11); give each key once",
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_robot(replaced(kOneLink, "{xx: 0.01,", "{xx: 0.01, xx: 0.02,"), "one.yaml"),
+                       "one.yaml:13: links[0].inertia.xx: duplicate key 'xx' (first given at line 13); give each key once",
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_robot("name: a\nname: b\n", "top.yaml"),
+                       "top.yaml:2: name: duplicate key 'name' (first given at line 1); give each key once", InputError);
+}
+
+TEST_CASE("robot: YAML nested beyond the parser's limit says so, not \"bad file\"") {
+  const std::string deep = "links: " + std::string(600, '[') + std::string(600, ']') + "\n";
+  CHECK_THROWS_WITH_AS(parse_robot(deep, "deep.yaml"),
+                       "deep.yaml:1: malformed YAML: nested deeper than 499 levels (the YAML reader's limit)", InputError);
+}
+
+TEST_CASE("robot: bytes from a file are escaped in messages") {
+  CHECK(printable("plain ascii, and UTF-8: \u00e9\u4e2d") == "plain ascii, and UTF-8: \u00e9\u4e2d");
+  CHECK(printable("\x1b[2J\nfake\x7f\xff\xc3") == "\\x1b[2J\\x0afake\\x7f\\xff\\xc3");
+  CHECK(printable("back\\slash") == "back\\\\slash");
+  CHECK(printable("\xed\xa0\x80 \xc0\xaf") == "\\xed\\xa0\\x80 \\xc0\\xaf");  // a surrogate, an overlong '/'
+  CHECK_THROWS_WITH_AS(parse_robot(replaced(kOneLink, "alpha: 90", "\x1b[31mred: 90"), "one.yaml"),
+                       doctest::Contains("one.yaml:9: links[0].\\x1b[31mred: unknown field"), InputError);
+}
+
+TEST_CASE("robot: input files are read only when regular and at most 64 MiB, and named otherwise") {
+  const auto dir = test::fresh_directory("robot_reader");
+  const auto big = dir / "big.yaml";
+  test::write_file(big, "name: big\n");
+  std::filesystem::resize_file(big, kMaxInputFileBytes + 1);  // sparse: costs no disk
+  const std::string too_big = big.string() + ": robot file of 67108865 bytes; input files may have at most 67108864 "
+                              "bytes (64 MiB)";
+  CHECK_THROWS_WITH_AS(load_robot(big.string()), too_big.c_str(), InputError);
+  const std::string directory = dir.string() + ": is a directory; expected a robot file";
+  CHECK_THROWS_WITH_AS(load_robot(dir.string()), directory.c_str(), InputError);
+  CHECK_THROWS_WITH_AS(load_robot("/dev/zero"),
+                       "/dev/zero: is not a regular file (a device, FIFO or socket); expected a robot file", InputError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("robot: links that no rigid body can have are rejected by name") {

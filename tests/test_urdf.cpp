@@ -219,6 +219,30 @@ TEST_CASE("urdf: trees, loops, unsupported joints and unphysical links are refus
                        doctest::Contains("limits.urdf: not a valid URDF:"), InputError);
 }
 
+TEST_CASE("urdf: deep nesting and a DOCTYPE are refused before parsing, naming file and line") {
+  const std::string arm = R"(  <link name="base"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+  <link name="a">)" + kMovingLink + "</link>\n";
+  // 100 000 levels overflowed TinyXML's recursion (a segfault after 15 s of quadratic time).
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "<a>";
+  for (int i = 0; i < 100000; ++i) deep += "</a>";
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + "  <extra>\n" + deep + "\n  </extra>\n"), "deep.urdf"),
+                       "deep.urdf:7: elements nested deeper than 100 levels; cfw reads URDFs nested at most 100 deep",
+                       InputError);
+  // At the limit, with comments, CDATA and attributes holding '>' or '/>', it still parses.
+  std::string nested;
+  for (int i = 0; i < 97; ++i) nested += "<g note=\"a > b/>\">";
+  nested += "<!-- <x> --><![CDATA[<y>]]><leaf/>";
+  for (int i = 0; i < 97; ++i) nested += "</g>";
+  CHECK_NOTHROW(parse_urdf(urdf_text(arm + "  <extra>" + nested + "</extra>\n"), "nested.urdf"));
+  CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY m \"1\">]>\n" + urdf_text(arm),
+                                  "doctype.urdf"),
+                       "doctype.urdf:2: a DOCTYPE or other <!...> declaration: URDF files have none, and cfw does not "
+                       "read them",
+                       InputError);
+}
+
 TEST_CASE("urdf: cfw run --urdf-out writes the realizable optimum, and cfw analyze reads it back") {
   const auto dir = test::fresh_directory("urdf_out");
   const std::string robot = test::source_path("data/robots/puma560.urdf");

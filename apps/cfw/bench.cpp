@@ -1,5 +1,6 @@
 #include "bench.hpp"
 
+#include "number_checks.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 
@@ -8,6 +9,7 @@
 #include <cfw/optimization.hpp>
 #include <cfw/plugin.hpp>
 #include <cfw/registry.hpp>
+#include <cfw/yaml.hpp>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -100,7 +102,7 @@ struct Source {
     return fmt::format("{}{}: {}", file, mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : "", field);
   }
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    throw InputError(fmt::format("{}: {}", at(node, field), what));
+    throw InputError(fmt::format("{}: {}", printable(at(node, field)), printable(what)));
   }
 };
 
@@ -322,12 +324,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
   Plan plan;
   plan.file = settings.case_file.empty() ? default_case_file() : settings.case_file;
   const Source s{plan.file};
-  YAML::Node root;
-  try {
-    root = YAML::Load(read_text_file(plan.file, "case"));
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}: malformed YAML: {}", plan.file, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = load_yaml_file(plan.file, "case");
   if (!root || root.IsNull()) throw InputError(fmt::format("{}: empty case file: expected cases: [...]", plan.file));
   check_keys(s, root, "", {"description", "repetitions", "tolerance", "solvers", "solver_options", "cases"});
 
@@ -440,7 +437,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
       if (written == "default") return;
       path = relative_to(plan.file, written);
       std::error_code error;
-      if (!fs::is_regular_file(path, error)) s.fail(value, field + "." + key, fmt::format("no such file '{}'", path));
+      if (!fs::exists(path, error)) s.fail(value, field + "." + key, fmt::format("no such file '{}'", path));
     };
     file_field("robot", c.robot_file);
     file_field("trajectory", c.trajectory_file);
@@ -449,6 +446,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
     c.request.robot = robots.at(c.robot_file);
     const Index joints = c.request.robot.joint_count();
     c.request.trajectory = c.trajectory_file.empty() ? default_trajectory(joints) : load_trajectory(c.trajectory_file, joints);
+    check_finite_reactions(c.request.robot, c.request.trajectory);
     c.request.model = c.model;
     c.request.objective = c.objective;
     c.request.model_options = assignments(c.model_options);
@@ -475,14 +473,15 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
       }
     }
     // time_limit: seconds for each solve, as cfw run --time-limit (README.md, "Misbehaving plugins").
+    // Up to .inf (no limit); NaN is refused (!(seconds > 0)).
     if (const YAML::Node value = node["time_limit"]) {
       double seconds = 0;
       try {
         if (value.IsScalar()) seconds = value.as<double>();
       } catch (const YAML::Exception&) {
       }
-      if (!std::isfinite(seconds) || seconds <= 0)
-        s.fail(value, field + ".time_limit", fmt::format("expected a number of seconds > 0, got '{}'",
+      if (!(seconds > 0))
+        s.fail(value, field + ".time_limit", fmt::format("expected a number of seconds > 0 (.inf: no limit), got '{}'",
                                                          value.IsScalar() ? value.Scalar() : std::string("(not a number)")));
       c.request.time_limit = seconds;
     }
@@ -1179,7 +1178,7 @@ void add_options(CLI::App& command, Settings& settings) {
       ->check(CLI::Range(1, 1000000));
   command.add_option("--tolerance", settings.tolerance,
                      "relative objective gap to the best above which a result counts as failed (default 1e-6)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::non_negative_number);
   command.add_option("--jobs", settings.jobs, "worker threads (per MPI rank); default: the cores available")
       ->check(CLI::Range(1, 4096));
   command.add_flag("--quiet", settings.quiet, "no progress display");

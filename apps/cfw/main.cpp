@@ -1,5 +1,6 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
+#include "number_checks.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -88,8 +89,10 @@ cfw::Robot load_robot(const InputOptions& input) {
 }
 
 cfw::Trajectory load_trajectory(const InputOptions& input, const cfw::Robot& robot) {
-  return input.trajectory.empty() ? cfw::default_trajectory(robot.joint_count())
-                                  : cfw::load_trajectory(input.trajectory, robot.joint_count());
+  cfw::Trajectory trajectory = input.trajectory.empty() ? cfw::default_trajectory(robot.joint_count())
+                                                        : cfw::load_trajectory(input.trajectory, robot.joint_count());
+  cfw::check_finite_reactions(robot, trajectory);
+  return trajectory;
 }
 
 cfw::OptionAssignments assignments(const std::vector<std::string>& texts, const char* flag) {
@@ -311,9 +314,9 @@ int main(int argc, char** argv) {
                   "finite-difference gradients (rms only; for comparison, see README Performance)")
       ->check(CLI::IsMember({"regressor", "direct"}));
   run->add_option("--time-limit", time_limit,
-                  "wall-clock seconds for the optimisation; then the best point is reported (exit 4), and a plugin "
-                  "call still running 2 s later ends cfw (exit 3)")
-      ->check(CLI::PositiveNumber);
+                  "wall-clock seconds for the optimisation, > 0 (inf or >= 1e9: no limit); then the best point is "
+                  "reported (exit 4), and a plugin call still running 2 s later ends cfw (exit 3)")
+      ->check(cfw::cli::positive_number);
   add_plot_options(*run, run_plot);
   Display run_display;
   CLI::Option* quiet = run->add_flag("--quiet", run_display.quiet, "no progress line on the terminal while solving");

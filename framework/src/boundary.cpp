@@ -50,11 +50,20 @@ std::vector<std::string> running_plugin_calls() {
   return calls;
 }
 
+std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds) {
+  using Clock = std::chrono::steady_clock;
+  if (!(seconds < kUnlimitedSeconds) || start == Clock::time_point::max()) return Clock::time_point::max();
+  const auto duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(seconds, 0.0)));
+  return start > Clock::time_point::max() - duration ? Clock::time_point::max() : start + duration;
+}
+
 Watchdog::Watchdog(double seconds, int exit_code, std::string what) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  const auto deadline = deadline_after(std::chrono::steady_clock::now(), seconds);
   thread_ = std::thread([this, deadline, exit_code, what = std::move(what)] {
     std::unique_lock lock(mutex_);
-    if (disarmed_.wait_until(lock, deadline, [this] { return done_; })) return;
+    const auto disarmed = [this] { return done_; };
+    if (deadline == std::chrono::steady_clock::time_point::max()) return disarmed_.wait(lock, disarmed);
+    if (disarmed_.wait_until(lock, deadline, disarmed)) return;
     std::string message = "error: " + what + "\n";
     const std::vector<std::string> calls = running_plugin_calls();
     if (calls.empty()) message += "  no plugin call is running (the kernel itself is slow)\n";

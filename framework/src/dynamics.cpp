@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace cfw {
 
 namespace detail {
@@ -123,6 +125,61 @@ RmsTable rms_table(const ReactionHistory& history) {
   const auto rms = [&](const Matrix& m) -> Vector { return (m.array().square().matrix().transpose() * history.weight).cwiseSqrt(); };
   return {rms(history.force), rms(history.force_constraint), rms(history.moment), rms(history.moment_constraint),
           rms(history.effort)};
+}
+
+namespace {
+
+// Finite reactions whose squares are finite too: the RMS values and the objectives square them.
+bool finite_reactions(const Robot& robot, const VectorRef& q, const VectorRef& qd, const VectorRef& qdd) {
+  for (const Wrench& w : reaction_wrenches(robot, q, qd, qdd))
+    if (!std::isfinite(w.head<3>().squaredNorm()) || !std::isfinite(w.tail<3>().squaredNorm())) return false;
+  return true;
+}
+
+// The input that makes the reactions at one state overflow, as well as can be told by putting
+// each input back to an ordinary size in turn: gravity (to 9.81 m/s^2), the link masses (to 1 kg).
+std::string overflowing_input(const Robot& robot, const Trajectory& trajectory, const VectorRef& q,
+                              const VectorRef& qd, const VectorRef& qdd) {
+  Index heaviest = 0;
+  for (Index i = 0; i < robot.joint_count(); ++i)
+    if (robot.links[i].mass > robot.links[heaviest].mass) heaviest = i;
+  const std::string mass = fmt::format("{}: links[{}].mass ({} kg, the heaviest link)", robot.source, heaviest,
+                                       robot.links[heaviest].mass);
+  Robot unit_masses = robot;
+  for (Link& link : unit_masses.links) {
+    link.inertia_com /= link.mass;
+    link.mass = 1;
+  }
+  Robot no_gravity = robot;
+  no_gravity.gravity.setZero();
+  const Vector rest = Vector::Zero(q.size());
+  if (finite_reactions(no_gravity, q, qd, qdd)) {  // the weight overflows
+    Robot ordinary_gravity = robot;
+    ordinary_gravity.gravity = robot.gravity.normalized() * 9.81;
+    if (finite_reactions(ordinary_gravity, q, rest, rest))
+      return fmt::format("{}: gravity ({} {} {}) m/s^2", robot.source, robot.gravity.x(), robot.gravity.y(),
+                         robot.gravity.z());
+    if (finite_reactions(unit_masses, q, rest, rest)) return mass;
+    return fmt::format("{}: the link lengths or mass centres", robot.source);
+  }
+  unit_masses.gravity.setZero();
+  if (finite_reactions(unit_masses, q, qd, qdd)) return mass;
+  return fmt::format("{}: the motion (velocities up to {:.3g}, accelerations up to {:.3g} in joint units)",
+                     trajectory.source, qd.cwiseAbs().maxCoeff(), qdd.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+void check_finite_reactions(const Robot& robot, const Trajectory& trajectory) {
+  require_same_joints(trajectory, robot.source, robot.joint_count());
+  for (Index s = 0; s < trajectory.sample_count(); ++s) {
+    const Vector q = trajectory.q.row(s).transpose(), qd = trajectory.qd.row(s).transpose(),
+                 qdd = trajectory.qdd.row(s).transpose();
+    if (finite_reactions(robot, q, qd, qdd)) continue;
+    throw InputError(fmt::format("{}: the joint reactions at t = {} s (sample {}) are too large for doubles (their "
+                                 "squares overflow)",
+                                 overflowing_input(robot, trajectory, q, qd, qdd), trajectory.time[s], s + 1));
+  }
 }
 
 }  // namespace cfw

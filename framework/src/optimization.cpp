@@ -144,11 +144,8 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const double original = problem->objective(original_x);
   // Solvers that keep to the time limit stop by themselves and report; a little later (10 % of
   // the limit, at most 0.5 s) cfw stops the others.
-  const auto seconds = [](double s) {
-    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
-  };
-  const auto limit = started + seconds(request.time_limit);
-  const auto stop = limit + seconds(std::min(0.1 * request.time_limit, 0.5));
+  const auto limit = deadline_after(started, request.time_limit);
+  const auto stop = deadline_after(limit, std::min(0.1 * request.time_limit, 0.5));
   const auto solve_round = [&] {
     problem->reset_counts();
     const auto solve_start = std::chrono::steady_clock::now();

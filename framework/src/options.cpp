@@ -89,6 +89,13 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
   Options options;
   options.owner_ = owner;
   for (const auto& spec : specs) {
+    // An empty default means "no default" (a required option, or one the plugin reads only when
+    // given); any other must parse as the option's own type, or the plugin is at fault, not the user.
+    if (!spec.default_value.empty())
+      if (const std::string reason = invalid_reason(spec, spec.default_value); !reason.empty())
+        throw PluginError(fmt::format("{}: the plugin's declared default of option {} ('{}') is invalid: {} (a bug "
+                                      "in the plugin, not in the options given)",
+                                      owner, spec.name, printable(spec.default_value), reason));
     options.values_[spec.name] = spec.default_value;
     options.given_[spec.name] = false;
   }

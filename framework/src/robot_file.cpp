@@ -59,7 +59,7 @@ Link read_link(const yaml::Context& c, const YAML::Node& node, const std::string
 
 Robot parse_robot(const std::string& text, const std::string& source_name) {
   const yaml::Context c{source_name};
-  const YAML::Node root = yaml::load(text, source_name);
+  const YAML::Node root = parse_yaml(text, source_name);
   if (!root.IsMap()) c.fail(root, "(top level)", "expected a mapping with name, gravity and links");
   yaml::check_keys(c, root, "", {"name", "source", "dh", "angle_unit", "gravity", "links"});
 

@@ -489,7 +489,7 @@ Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, I
   std::filesystem::path csv = yaml::text(c, file, "file");
   if (csv.is_relative()) csv = std::filesystem::path(c.file).parent_path() / csv;
   if (csv.extension() != ".csv") c.fail(file, "file", fmt::format("expected a .csv file, got '{}'", file.Scalar()));
-  if (!std::filesystem::is_regular_file(csv)) c.fail(file, "file", fmt::format("no such file '{}'", csv.string()));
+  if (!std::filesystem::exists(csv)) c.fail(file, "file", fmt::format("no such file '{}'", csv.string()));
 
   Vector noise = Vector::Zero(joints);
   const YAML::Node smoothing = root["smoothing"];
@@ -525,7 +525,7 @@ Trajectory load_trajectory_file(const std::string& path, Index joints);
 // a set that named itself (or one that names it) would otherwise recurse without end.
 bool is_task_set_file(const std::string& path) {
   if (!path.ends_with(".yaml") && !path.ends_with(".yml")) return false;
-  const YAML::Node root = yaml::load(read_text_file(path, "trajectory"), path);
+  const YAML::Node root = load_yaml_file(path, "trajectory");
   return root.IsMap() && root["type"] && root["type"].IsScalar() && root["type"].Scalar() == "tasks";
 }
 
@@ -559,7 +559,7 @@ Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index j
 
 Trajectory load_yaml_trajectory(const std::string& path, Index joints) {
   const yaml::Context c{path};
-  const YAML::Node root = yaml::load(read_text_file(path, "trajectory"), path);
+  const YAML::Node root = load_yaml_file(path, "trajectory");
   if (!root.IsMap()) c.fail(root, "(top level)", "expected a mapping");
   const YAML::Node type_node = yaml::required(c, root, "", "type");
   const std::string type = yaml::text(c, type_node, "type");
@@ -594,6 +594,7 @@ bool ends_with(const std::string& text, const std::string& suffix) {
 Trajectory load_trajectory_file(const std::string& path, Index joints) {
   if (ends_with(path, ".csv")) return load_csv_trajectory(path, joints);
   if (ends_with(path, ".yaml") || ends_with(path, ".yml")) return load_yaml_trajectory(path, joints);
+  read_text_file(path, "trajectory");  // a missing file or a directory is named as such first
   throw InputError(fmt::format("{}: unknown trajectory format (expected .yaml, .yml or .csv)", path));
 }
 

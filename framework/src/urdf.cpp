@@ -29,18 +29,75 @@ struct XmlIndex {
 
   [[noreturn]] void fail(const std::map<std::string, int>& lines, const std::string& name, const std::string& what) const {
     const auto it = lines.find(name);
-    throw InputError(it == lines.end() ? fmt::format("{}: {}", source, what)
-                                       : fmt::format("{}:{}: {}", source, it->second, what));
+    // `what` names links and joints from the file: escaped, as every echo of a file.
+    throw InputError(it == lines.end() ? fmt::format("{}: {}", source, printable(what))
+                                       : fmt::format("{}:{}: {}", source, it->second, printable(what)));
   }
   [[noreturn]] void fail_link(const std::string& link, const std::string& what) const { fail(link_line, link, what); }
   [[noreturn]] void fail_joint(const std::string& joint, const std::string& what) const { fail(joint_line, joint, what); }
 };
 
+// Deeper element nesting is refused before parsing (README.md, "Robot files"): URDFs need a
+// handful of levels, and TinyXML parses by recursion (100 000 levels overflow its stack, and its
+// time grows with the square of the depth).
+constexpr int kMaxXmlDepth = 100;
+
+// One linear pass over the markup: the element depth (start tags minus end tags, self-closing
+// ones neither), skipping comments, CDATA, processing instructions and quoted attribute values.
+// A DOCTYPE is refused here: URDF has none, and its entities are not for cfw to expand.
+void check_xml_structure(const std::string& text, const std::string& source) {
+  int depth = 0, line = 1;
+  const auto skip_to = [&](std::size_t from, const char* end) {
+    const std::size_t found = text.find(end, from);
+    const std::size_t stop = found == std::string::npos ? text.size() : found + std::char_traits<char>::length(end);
+    line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(from),
+                                        text.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+    return stop;
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] == '\n') ++line;
+    if (text[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (text.compare(i, 4, "<!--") == 0) {
+      i = skip_to(i + 4, "-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_to(i + 9, "]]>");
+    } else if (text.compare(i, 2, "<?") == 0) {
+      i = skip_to(i + 2, "?>");
+    } else if (text.compare(i, 2, "<!") == 0) {
+      throw InputError(fmt::format("{}:{}: a DOCTYPE or other <!...> declaration: URDF files have none, and cfw does "
+                                   "not read them",
+                                   source, line));
+    } else if (text.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skip_to(i + 2, ">");
+    } else {
+      // A start tag: to its '>' outside quotes; "/>" closes it at once.
+      std::size_t k = i + 1;
+      char quote = 0;
+      for (; k < text.size() && (quote != 0 || text[k] != '>'); ++k) {
+        if (text[k] == '\n') ++line;
+        if (quote != 0 && text[k] == quote) quote = 0;
+        else if (quote == 0 && (text[k] == '"' || text[k] == '\'')) quote = text[k];
+      }
+      if (k >= text.size() || text[k - 1] != '/') ++depth;
+      if (depth > kMaxXmlDepth)
+        throw InputError(fmt::format("{}:{}: elements nested deeper than {} levels; cfw reads URDFs nested at most {} "
+                                     "deep",
+                                     source, line, kMaxXmlDepth, kMaxXmlDepth));
+      i = k + 1;
+    }
+  }
+}
+
 XmlIndex index_xml(const std::string& text, const std::string& source) {
+  check_xml_structure(text, source);
   TiXmlDocument document;
   document.Parse(text.c_str());
   if (document.Error())
-    throw InputError(fmt::format("{}:{}: not well-formed XML: {}", source, document.ErrorRow(), document.ErrorDesc()));
+    throw InputError(fmt::format("{}:{}: not well-formed XML: {}", source, document.ErrorRow(), printable(document.ErrorDesc())));
   const TiXmlElement* robot = document.RootElement();
   if (robot == nullptr || robot->ValueStr() != "robot")
     throw InputError(fmt::format("{}: expected a URDF <robot> element at the top", source));
@@ -84,7 +141,9 @@ urdf::ModelInterfaceSharedPtr parse_model(const std::string& text, const std::st
     collect.errors += e.what();
   }
   console_bridge::useOutputHandler(previous);
-  if (!model) throw InputError(fmt::format("{}: not a valid URDF: {}", source, collect.errors.empty() ? "urdfdom refused it" : collect.errors));
+  if (!model)
+    throw InputError(fmt::format("{}: not a valid URDF: {}", source,
+                                 collect.errors.empty() ? "urdfdom refused it" : printable(collect.errors)));
   return model;
 }
 
@@ -215,7 +274,8 @@ Robot parse_urdf(const std::string& text, const std::string& source_name) {
     parent_name = link.name;
   }
   if (robot.links.empty())
-    throw InputError(fmt::format("{}: robot '{}' has no revolute, continuous or prismatic joint", source_name, robot.name));
+    throw InputError(fmt::format("{}: robot '{}' has no revolute, continuous or prismatic joint", source_name,
+                                 printable(robot.name)));
   robot.urdf = origin;
   return robot;
 }

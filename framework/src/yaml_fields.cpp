@@ -1,16 +1,75 @@
 #include "yaml_fields.hpp"
 
+#include <cfw/io.hpp>
+#include <cfw/yaml.hpp>
+
+#include <yaml-cpp/depthguard.h>
+
+#include <map>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace cfw::yaml {
 
-YAML::Node load(const std::string& text, const std::string& file) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}: malformed YAML: {}", file, e.mark.line + 1, e.msg));
+namespace {
+
+// yaml-cpp's parser stops at this depth (nodes from the root to the deepest value, inclusive)
+// with the message "bad file".
+constexpr int kYamlDepthLimit = 500;
+
+std::string line_of(const YAML::Mark& mark) { return mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : ""; }
+
+// Every mapping of the document, with the path to it for messages; an explicit stack, since a
+// document may be nested up to the parser's limit.
+void refuse_duplicate_keys(const YAML::Node& root, const std::string& source) {
+  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
+  while (!pending.empty()) {
+    const auto [node, path] = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) pending.emplace_back(node[i], fmt::format("{}[{}]", path, i));
+    } else if (node.IsMap()) {
+      std::map<std::string, int> first_line;  // scalar keys only: check_keys refuses the others
+      for (const auto& entry : node) {
+        if (!entry.first.IsScalar()) continue;
+        const std::string& key = entry.first.Scalar();
+        const std::string field = path.empty() ? key : path + "." + key;
+        const int line = entry.first.Mark().line + 1;
+        if (const auto [earlier, inserted] = first_line.emplace(key, line); !inserted)
+          throw InputError(fmt::format("{}:{}: {}: duplicate key '{}' (first given at line {}); give each key once",
+                                       source, line, printable(field), printable(key), earlier->second));
+        pending.emplace_back(entry.second, field);
+      }
+    }
   }
 }
+
+}  // namespace
+
+}  // namespace cfw::yaml
+
+namespace cfw {
+
+YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(fmt::format("{}{}: malformed YAML: nested deeper than {} levels (the YAML reader's limit)", source,
+                                 yaml::line_of(e.mark), yaml::kYamlDepthLimit - 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}{}: malformed YAML: {}", source, yaml::line_of(e.mark), printable(e.msg)));
+  }
+  yaml::refuse_duplicate_keys(root, source);
+  return root;
+}
+
+YAML::Node load_yaml_file(const std::string& path, const char* what) { return parse_yaml(read_text_file(path, what), path); }
+
+}  // namespace cfw
+
+namespace cfw::yaml {
 
 void check_keys(const Context& c, const YAML::Node& map, const std::string& field,
                 std::initializer_list<const char*> allowed) {

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <yaml-cpp/yaml.h>
+#include <cfw/yaml.hpp>
 
 #include <cmath>
 #include <initializer_list>
@@ -19,11 +19,11 @@ struct Context {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
     const auto mark = node.Mark();
     const std::string line = mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : "";
-    throw InputError(fmt::format("{}{}: {}: {}", file, line, field, what));
+    // Fields and what holds text from the file: escaped (printable) like every echo of a file.
+    throw InputError(fmt::format("{}{}: {}: {}", file, line, printable(field), printable(what)));
   }
 };
 
-YAML::Node load(const std::string& text, const std::string& file);
 // Rejects keys of a mapping that are not in `allowed` (catches typos).
 void check_keys(const Context& c, const YAML::Node& map, const std::string& field,
                 std::initializer_list<const char*> allowed);

@@ -61,6 +61,14 @@ decltype(auto) call_plugin(const std::string& plugin, const char* call, Body&& b
   }
 }
 
+// Time limits at or beyond this many seconds (about 31 years), and infinite ones, mean no limit:
+// chrono's integer nanoseconds would overflow a little past 292 years and wrap into the past.
+inline constexpr double kUnlimitedSeconds = 1e9;
+
+// `seconds` (> 0) after `start`, saturated at time_point::max() (no deadline) so that no limit,
+// however large, overflows. Every conversion of a time limit to a deadline goes through it.
+std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds);
+
 // Ends the process with `exit_code` if it is still alive `seconds` after its construction,
 // after printing `what` and the plugin calls still running to stderr. For a plugin call that
 // never returns: the CLI arms one past --time-limit, before any output is written.

@@ -64,6 +64,12 @@ struct ReactionHistory {
 };
 ReactionHistory reaction_history(const Robot& robot, const Trajectory& trajectory);
 
+// The check of a loaded robot and trajectory together (analyze, run and bench call it once, after
+// loading): finite inputs can still give reactions whose squares overflow (gravity -1e300, a
+// mass of 1e200 kg). Throws InputError naming the input to blame (gravity, a link's mass, the
+// trajectory's motion) and the first sample.
+void check_finite_reactions(const Robot& robot, const Trajectory& trajectory);
+
 struct RmsTable {
   Vector force, force_constraint, moment, moment_constraint, effort;  // one per joint
 };

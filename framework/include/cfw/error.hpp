@@ -44,6 +44,11 @@ class TimeLimitReached : public Error {
   ~TimeLimitReached() override;
 };
 
+// Text from an input file as it may appear in a message: control characters and bytes that are
+// not valid UTF-8 become \xNN (and a backslash \\), so that garbage or a crafted file cannot
+// corrupt the terminal or fake lines of output. Valid UTF-8 text is kept as it is.
+std::string printable(const std::string& text);
+
 // Suggests the closest of `candidates` to `word` ("" when none is close), for "did you mean".
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 

@@ -10,13 +10,14 @@
 //         - [-0.1, 0, -0.05]
 //     - points: []
 //
-// Header-only like point_set.hpp (the plugins link yaml-cpp themselves; the kernel's YAML helpers
-// are private to libcfw).
+// Header-only like point_set.hpp (the plugins link yaml-cpp themselves; the file is read and
+// parsed by the kernel's load_yaml_file, the field helpers below are this format's own).
 #pragma once
 
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/robot.hpp>
+#include <cfw/yaml.hpp>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -63,7 +64,7 @@ struct Reader {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
     const auto mark = node.Mark();
     const std::string line = mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : "";
-    throw InputError(fmt::format("model {}: {}{}: {}: {}", plugin, path, line, field, what));
+    throw InputError(fmt::format("model {}: {}{}: {}: {}", plugin, path, line, printable(field), printable(what)));
   }
   void check_keys(const YAML::Node& map, const std::string& field, const std::vector<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
@@ -99,13 +100,12 @@ struct Reader {
 
 // Reads and checks the file's syntax; the robot is checked later by check_against.
 inline PointsFile read_points_file(const std::string& plugin, const std::string& path) {
-  const std::string text = read_text_file(path, "point file");
   const detail::Reader r{plugin, path};
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("model {}: {}:{}: malformed YAML: {}", plugin, path, e.mark.line + 1, e.msg));
+    root = load_yaml_file(path, "point");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("model {}: {}", plugin, e.what()));
   }
   if (!root || root.IsNull()) throw InputError(fmt::format("model {}: {}: empty file; expected a 'links' list", plugin, path));
   r.check_keys(root, "", {"links"});

@@ -1,0 +1,2 @@
+type: cycloidal
+period: 1e-100
