@@ -345,7 +345,7 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
             "    model_options: {nonnegative: true}\n",
             "", 2, bad + ":6: cases[0].model_options: duplicate key 'model_options' (first given at line 4)");
     for (const std::string input : {dir.string(), std::string("/dev/zero")}) {
-      const test::CommandResult r = test::run_cli("bench " + quoted(input) + " --output " + quoted(dir / "out.json"));
+      const test::CommandResult r = test::run_cli("bench " + quoted(fs::path(input)) + " --output " + quoted(dir / "out.json"));
       INFO(r.output);
       CHECK(r.exit_code == 2);
       CHECK(r.output.find(input + (input == "/dev/zero" ? ": is not a regular file" : ": is a directory")) !=

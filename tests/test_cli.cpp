@@ -170,6 +170,13 @@ TEST_CASE("cli: run refuses inputs whose reactions overflow at load, naming the 
   check_refused(kRun + " --robot " + quoted(dir / "heavy.yaml"), 2,
                 (dir / "heavy.yaml").string() + ": gravity (0 0 -1e+300) m/s^2: the joint reactions at t = 0 s (sample 1) "
                 "are too large for doubles");
+  // Finite squares still pass, and the report prints them short (a 4-decimal 3.75e151 was 152 digits).
+  test::write_file(dir / "large.yaml", puma_with("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e150]"));
+  const test::CommandResult large = test::run_cli("analyze --robot " + quoted(dir / "large.yaml"));
+  INFO(large.output);
+  CHECK(large.exit_code == 0);
+  CHECK(large.output.find("     1  3.7504e+151") != std::string::npos);
+  CHECK(large.output.find("0000000000") == std::string::npos);
   test::write_file(dir / "fast.yaml", "type: cycloidal\nperiod: 1e-100\n");
   check_refused(kRun + " --trajectory " + quoted(dir / "fast.yaml"), 2,
                 (dir / "fast.yaml").string() + ": the motion (velocities up to 6.2e+95, accelerations up to 1.24e+199 in "

@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 
 #include <chrono>
+#include <ctime>
 #include <limits>
 #include <regex>
 #include <thread>
@@ -216,6 +217,25 @@ Parametrisation box(const Vector& lower, const Vector& upper, const Vector& star
 Vector point(double a, double b) { return (Vector(2) << a, b).finished(); }
 
 }  // namespace
+
+TEST_CASE("faults: a time limit becomes a deadline without overflow: huge and infinite ones are no deadline") {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point now = Clock::now(), never = Clock::time_point::max();
+  CHECK(deadline_after(now, 1.5) - now == std::chrono::milliseconds(1500));
+  // 1e10 s is 1e19 ns, past int64: it wrapped into the past (an instant time limit), 1e19 s spun the watchdog.
+  for (const double seconds : {1e9, 1e10, 1e19, 1e300, std::numeric_limits<double>::infinity()})
+    CHECK(deadline_after(now, seconds) == never);
+  CHECK(deadline_after(never, 0.5) == never);
+  CHECK(deadline_after(never - std::chrono::seconds(1), 2.0) == never);
+  CHECK(deadline_after(now, 1e8) > now + std::chrono::hours(24 * 365 * 3));
+  // A watchdog without a deadline waits without spinning (it burnt a core at 1e19 s).
+  const std::clock_t cpu_start = std::clock();
+  {
+    const Watchdog watchdog(1e19, 3, "never");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  CHECK(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC < 0.15);
+}
 
 TEST_CASE("faults: under a time limit Problem keeps the best point, feasible first, and stops evaluating after it") {
   Parametrisation p = box(point(0, 0), point(1, 1), point(1, 1));

@@ -346,6 +346,16 @@ TEST_CASE("cloud and counterweight: point file errors name the file, line and fi
   CHECK_THROWS_WITH_AS(make_model("cloud"), doctest::Contains("model cloud: option points is required"), OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"budget", "1"}, {"mounts", (dir / "missing.yaml").string()}}),
                        doctest::Contains("missing.yaml"), InputError);
+  // The kernel's reader: a duplicate key, a device and a directory are refused in mounts files too.
+  test::write_file(dir / "twice.yaml", "links:\n  - points: []\n    points: [[0, 0, 0]]\n");
+  CHECK_THROWS_WITH_AS(make_model("counterweight", {{"budget", "1"}, {"mounts", (dir / "twice.yaml").string()}}),
+                       doctest::Contains("twice.yaml:3: links[0].points: duplicate key 'points' (first given at line 2)"),
+                       InputError);
+  CHECK_THROWS_WITH_AS(make_model("counterweight", {{"budget", "1"}, {"mounts", "/dev/zero"}}),
+                       "model counterweight: /dev/zero: is not a regular file (a device, FIFO or socket); expected a "
+                       "point file",
+                       InputError);
+  CHECK_THROWS_WITH_AS(make_model("cloud", {{"points", dir.string()}}), doctest::Contains(": is a directory"), InputError);
 }
 
 TEST_CASE("counterweight: added masses in [0, budget], the budget as linear constraints, the start at zero") {

@@ -48,12 +48,15 @@ TEST_CASE("options: unknown keys and bad values are errors that help") {
 TEST_CASE("options: a plugin's own default that does not parse is the plugin's fault, not the user's") {
   std::vector<OptionSpec> specs = kSpecs;
   specs[0].default_value = "1e-8x";
-  CHECK_THROWS_WITH_AS(Options::parse("solver x", specs, {}),
-                       "solver x: the plugin's declared default of option tol ('1e-8x') is invalid: expected a finite "
-                       "number (a bug in the plugin, not in the options given)",
+  specs[4].default_value = "maybe";
+  const Options defaults = Options::parse("solver x", specs, {});
+  CHECK_THROWS_WITH_AS(defaults.real("tol"),
+                       "solver x: the plugin's declared default of option tol ('1e-8x') is not a finite number (a bug in "
+                       "the plugin, not in the options given)",
                        PluginError);
-  specs[0].default_value = "";  // no default: a required option, read only when given
-  CHECK_NOTHROW(Options::parse("solver x", specs, {}));
+  CHECK_THROWS_AS(defaults.boolean("verbose"), PluginError);
+  // The user's value replaces the bad default, and is checked as usual.
+  CHECK(Options::parse("solver x", specs, {{"tol", "1e-6"}}).real("tol") == 1e-6);
 }
 
 TEST_CASE("options: back-end keys pass through under the plugin's prefix") {

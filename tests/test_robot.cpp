@@ -5,6 +5,7 @@
 #include <cfw/robot.hpp>
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <numbers>
 
@@ -74,6 +75,19 @@ TEST_CASE("robot: a key given twice is refused naming both lines, at any depth")
                        InputError);
   CHECK_THROWS_WITH_AS(parse_robot("name: a\nname: b\n", "top.yaml"),
                        "top.yaml:2: name: duplicate key 'name' (first given at line 1); give each key once", InputError);
+}
+
+TEST_CASE("robot: the duplicate-key check visits an aliased node once (a billion laughs stays cheap)") {
+  std::string laughs = "l0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level <= 9; ++level) {
+    laughs += fmt::format("l{}: &l{} [", level, level);
+    for (int k = 0; k < 10; ++k) laughs += fmt::format("{}*l{}", k ? ", " : "", level - 1);
+    laughs += "]\n";
+  }
+  CHECK_THROWS_WITH_AS(parse_robot(laughs, "laughs.yaml"), doctest::Contains("laughs.yaml:1: l0: unknown field"),
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_robot("a: &m {x: 1, x: 2}\nb: *m\n", "alias.yaml"),
+                       "alias.yaml:1: a.x: duplicate key 'x' (first given at line 1); give each key once", InputError);
 }
 
 TEST_CASE("robot: YAML nested beyond the parser's limit says so, not \"bad file\"") {

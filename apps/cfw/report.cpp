@@ -21,6 +21,12 @@ json to_json(const Matrix3& m) {
   return json::array({{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}});
 }
 
+// A table cell: 4 decimals, but huge values and inf in short scientific form (a 1e150 N force
+// printed with 4 decimals is 150 digits that no column holds).
+std::string cell(double value) {
+  return std::abs(value) < 1e12 ? fmt::format("{:.4f}", value) : fmt::format("{:.6g}", value);
+}
+
 std::string mode_name(MomentMode mode) { return mode == MomentMode::full ? "full" : "constraint"; }
 
 const Vector& force_rms(const RmsTable& rms, MomentMode mode) {
@@ -95,11 +101,11 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
   out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", "joint", "f original", "f optimized", "n original",
                      "n optimized");
   for (Index i = 0; i < robot.joint_count(); ++i)
-    out += fmt::format("{:>6} {:>14.4f} {:>14.4f} {:>14.4f} {:>14.4f}\n", i + 1, force_rms(result.original_rms, mode)[i],
-                       force_rms(result.optimized_rms, mode)[i], moment_rms(result.original_rms, mode)[i],
-                       moment_rms(result.optimized_rms, mode)[i]);
-  out += fmt::format("{:>6} {:>14.4f} {:>14.4f}   (objective z: original, optimized)\n\n", "z",
-                     result.original_objective, result.optimized_objective);
+    out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", i + 1, cell(force_rms(result.original_rms, mode)[i]),
+                       cell(force_rms(result.optimized_rms, mode)[i]), cell(moment_rms(result.original_rms, mode)[i]),
+                       cell(moment_rms(result.optimized_rms, mode)[i]));
+  out += fmt::format("{:>6} {:>14} {:>14}   (objective z: original, optimized)\n\n", "z",
+                     cell(result.original_objective), cell(result.optimized_objective));
 
   out += "Table 3: optimized mass (kg), COM from O_{i+1} in F_{i+1} (m), inertia about the COM (kg m^2; Ixy.. are "
          "tensor entries)\n";
@@ -108,9 +114,9 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
   for (Index i = 0; i < robot.joint_count(); ++i) {
     const MassProperties& p = result.links[i].properties;
     const Matrix3& I = p.inertia_com;
-    out += fmt::format("{:>6} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n",
-                       i + 1, p.mass, p.com.x(), p.com.y(), p.com.z(), I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(1, 2),
-                       I(0, 2));
+    out += fmt::format("{:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", i + 1, cell(p.mass),
+                       cell(p.com.x()), cell(p.com.y()), cell(p.com.z()), cell(I(0, 0)), cell(I(1, 1)), cell(I(2, 2)),
+                       cell(I(0, 1)), cell(I(1, 2)), cell(I(0, 2)));
   }
   out += fmt::format("\nSet-up (regressor, model, objective): {:.4f} s\n", result.setup_seconds);
   out += "Solver\n" + result.summary.full();
@@ -194,8 +200,8 @@ std::string analysis_text(const Robot& robot, const Trajectory& trajectory, cons
   out += "RMS over the trajectory: force |f| (N), moment |n| (N m, full and constraint part), drive effort\n";
   out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", "joint", "f", "n full", "n constraint", "drive");
   for (Index i = 0; i < robot.joint_count(); ++i)
-    out += fmt::format("{:>6} {:>12.4f} {:>12.4f} {:>14.4f} {:>12.4f}\n", i + 1, rms.force[i], rms.moment[i],
-                       rms.moment_constraint[i], rms.effort[i]);
+    out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", i + 1, cell(rms.force[i]), cell(rms.moment[i]),
+                       cell(rms.moment_constraint[i]), cell(rms.effort[i]));
   return out;
 }
 

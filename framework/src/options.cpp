@@ -89,13 +89,6 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
   Options options;
   options.owner_ = owner;
   for (const auto& spec : specs) {
-    // An empty default means "no default" (a required option, or one the plugin reads only when
-    // given); any other must parse as the option's own type, or the plugin is at fault, not the user.
-    if (!spec.default_value.empty())
-      if (const std::string reason = invalid_reason(spec, spec.default_value); !reason.empty())
-        throw PluginError(fmt::format("{}: the plugin's declared default of option {} ('{}') is invalid: {} (a bug "
-                                      "in the plugin, not in the options given)",
-                                      owner, spec.name, printable(spec.default_value), reason));
     options.values_[spec.name] = spec.default_value;
     options.given_[spec.name] = false;
   }
@@ -113,7 +106,7 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
     if (spec == nullptr) {
       const std::string suggestion = closest_match(key, names);
       throw OptionError(fmt::format(
-          "{}: unknown option '{}'{}; valid options: {}{}", owner, key,
+          "{}: unknown option '{}'{}; valid options: {}{}", owner, printable(key),
           suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
           names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
           native_prefix.empty() ? "" : fmt::format(", and {}.<name> for the back-end's own", native_prefix)));
@@ -121,12 +114,26 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
     if (options.given_[key])
       throw OptionError(fmt::format("{}: option {} is given more than once", owner, key));
     if (const std::string reason = invalid_reason(*spec, value); !reason.empty())
-      throw OptionError(fmt::format("{}: option {}={} is invalid: {}", owner, key, value, reason));
+      throw OptionError(fmt::format("{}: option {}={} is invalid: {}", owner, key, printable(value), reason));
     options.values_[key] = value;
     options.given_[key] = true;
   }
   return options;
 }
+
+namespace {
+
+// A value that does not parse as its type: given values were checked by parse(), so this is a
+// plugin's own declared default (an empty one: a required option read without is_given) -- the
+// plugin's fault (exit 3), not the user's.
+[[noreturn]] void invalid_default(const std::string& owner, const std::string& name, const std::string& value,
+                                  const char* expected) {
+  throw PluginError(fmt::format("{}: the plugin's declared default of option {} ('{}') is not {} (a bug in the plugin, "
+                                "not in the options given)",
+                                owner, name, printable(value), expected));
+}
+
+}  // namespace
 
 const std::string& Options::raw(const std::string& name) const {
   const auto found = values_.find(name);
@@ -137,20 +144,19 @@ const std::string& Options::raw(const std::string& name) const {
 
 bool Options::boolean(const std::string& name) const {
   bool value = false;
-  if (!parse_bool(raw(name), value)) throw OptionError(fmt::format("{}: option {} is not a bool", owner_, name));
+  if (!parse_bool(raw(name), value)) invalid_default(owner_, name, raw(name), "a bool");
   return value;
 }
 
 long Options::integer(const std::string& name) const {
   long value = 0;
-  if (!parse_integer(raw(name), value))
-    throw OptionError(fmt::format("{}: option {} is not an integer", owner_, name));
+  if (!parse_integer(raw(name), value)) invalid_default(owner_, name, raw(name), "an integer");
   return value;
 }
 
 double Options::real(const std::string& name) const {
   double value = 0;
-  if (!parse_real(raw(name), value)) throw OptionError(fmt::format("{}: option {} is not a number", owner_, name));
+  if (!parse_real(raw(name), value)) invalid_default(owner_, name, raw(name), "a finite number");
   return value;
 }
 
@@ -158,8 +164,7 @@ const std::string& Options::text(const std::string& name) const { return raw(nam
 
 std::vector<double> Options::real_list(const std::string& name) const {
   std::vector<double> values;
-  if (!parse_real_list(raw(name), values))
-    throw OptionError(fmt::format("{}: option {} is not a list of numbers", owner_, name));
+  if (!parse_real_list(raw(name), values)) invalid_default(owner_, name, raw(name), "a list of finite numbers");
   return values;
 }
 

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <numbers>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -21,15 +22,23 @@ constexpr int kYamlDepthLimit = 500;
 std::string line_of(const YAML::Mark& mark) { return mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : ""; }
 
 // Every mapping of the document, with the path to it for messages; an explicit stack, since a
-// document may be nested up to the parser's limit.
+// document may be nested up to the parser's limit. Each collection is visited once: an alias is
+// the anchored node itself (same position in the text), and visiting it again per alias would
+// take exponential time on a "billion laughs" document.
 void refuse_duplicate_keys(const YAML::Node& root, const std::string& source) {
+  // Nodes are only ever copy-constructed here: assigning a YAML::Node (as sorting or swapping
+  // would) writes into the node it refers to, i.e. into the document.
   std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
+  std::set<std::pair<int, bool>> visited;  // (position, is a map) of the collections seen
   while (!pending.empty()) {
     const auto [node, path] = pending.back();
     pending.pop_back();
+    if (!node.IsSequence() && !node.IsMap()) continue;
+    if (!visited.emplace(node.Mark().pos, node.IsMap()).second) continue;
+    std::vector<std::pair<YAML::Node, std::string>> children;
     if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) pending.emplace_back(node[i], fmt::format("{}[{}]", path, i));
-    } else if (node.IsMap()) {
+      for (std::size_t i = 0; i < node.size(); ++i) children.emplace_back(node[i], fmt::format("{}[{}]", path, i));
+    } else {
       std::map<std::string, int> first_line;  // scalar keys only: check_keys refuses the others
       for (const auto& entry : node) {
         if (!entry.first.IsScalar()) continue;
@@ -39,9 +48,10 @@ void refuse_duplicate_keys(const YAML::Node& root, const std::string& source) {
         if (const auto [earlier, inserted] = first_line.emplace(key, line); !inserted)
           throw InputError(fmt::format("{}:{}: {}: duplicate key '{}' (first given at line {}); give each key once",
                                        source, line, printable(field), printable(key), earlier->second));
-        pending.emplace_back(entry.second, field);
+        children.emplace_back(entry.second, field);
       }
     }
+    for (auto child = children.rbegin(); child != children.rend(); ++child) pending.emplace_back(*child);  // document order
   }
 }
 

@@ -1,6 +1,7 @@
 // Ipopt (interior point, COIN-OR) as a cfw solver: a TNLP over cfw::Problem with dense Jacobian
 // and, when the objective provides one, the exact dense Hessian of the Lagrangian.
 #include <cfw/error.hpp>
+#include <cfw/io.hpp>
 #include <cfw/plugin.hpp>
 
 // Ipopt 3.11's headers refuse to compile without it; pkg-config adds it, a bare compiler does not.
@@ -306,8 +307,14 @@ class IpoptSolver : public cfw::Solver {
     // Initialize("") skips Ipopt's implicit read of ./ipopt.opt, which would make results depend
     // on the working directory; ipopt.option_file_name asks for a file explicitly, and Ipopt
     // would silently skip one it cannot open.
-    if (!option_file.empty() && !std::ifstream(option_file))
-      throw cfw::OptionError(kOwner + ": cannot read ipopt.option_file_name=" + option_file);
+    // Read as every input file is (a regular file of at most 64 MiB), before Ipopt reads it again.
+    if (!option_file.empty()) {
+      try {
+        cfw::read_text_file(option_file, "Ipopt options");
+      } catch (const cfw::InputError& e) {
+        throw cfw::OptionError(kOwner + ": cannot read ipopt.option_file_name=" + option_file + ": " + e.what());
+      }
+    }
     // Until Initialize applies print_level, Ipopt's console prints everything, e.g. its complaints
     // about an options file.
     IpoptIndex print_level = 0;
