@@ -3,6 +3,7 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,8 +13,15 @@ namespace cfw {
 struct PluginInfo;
 using OptionAssignments = std::vector<std::pair<std::string, std::string>>;
 
-// The whole file; throws InputError naming the path when it cannot be read. Every file read here
-// is remembered (as `what` file), so that OutputTransaction refuses an output that would replace it.
+// Input files larger than this are refused (README.md, "Input files"): no robot, trajectory or
+// case file comes near it, and /dev/zero-like inputs must not fill the memory.
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
+
+// The whole file: every input file (robot, trajectory, task, case, point files) is read with it.
+// Throws InputError naming the path when it cannot be opened or read, is a directory or not a
+// regular file (a device, FIFO or socket), or is larger than kMaxInputFileBytes. Every file read
+// here is remembered (as `what` file), so that OutputTransaction refuses an output that would
+// replace it.
 std::string read_text_file(const std::string& path, const char* what);
 
 // Every output of one command, replaced all together or not at all. Declare every output, and
