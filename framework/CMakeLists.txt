@@ -17,6 +17,7 @@ add_library(cfw SHARED
   src/dynamics.cpp
   src/regressor.cpp
   src/reactions.cpp
+  src/memory.cpp
   src/interfaces.cpp
   src/boundary.cpp
   src/problem.cpp

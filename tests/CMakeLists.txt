@@ -125,6 +125,9 @@ add_executable(test_faults test_faults.cpp)
 target_link_libraries(test_faults PRIVATE cfw_test_main)
 add_test(NAME faults COMMAND test_faults)
 add_dependencies(test_bench fixture_faulty_model fixture_faulty_solver)
+cfw_fixture_plugin(mumps_a shared_state solver)
+cfw_fixture_plugin(mumps_b shared_state solver)
+add_dependencies(test_bench fixture_mumps_a fixture_mumps_b)
 add_dependencies(test_faults cfw_cli fixture_faulty_model fixture_faulty_objective fixture_faulty_solver
   cfw_model_sevenpoint cfw_objective_rms cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)
 

@@ -404,3 +404,48 @@ cases:
   CHECK(json["results"][0]["objective"].get<double>() < json["cases"][0]["original_objective"].get<double>());
   fs::remove_all(dir);
 }
+
+TEST_CASE("bench: two plugins that share a back-end's state (mumps) never solve at the same time") {
+  // Without the shared_state tag the two plugins, having different names, would run side by side
+  // on the two threads, and the fixture fails the overlapping solve (exit 3).
+  const fs::path dir = test::fresh_directory("bench_shared_state");
+  test::write_file(dir / "shared.yaml", R"(solvers: [mumps_a, mumps_b]
+cases:
+  - {name: a, model: sevenpoint, objective: rms}
+  - {name: b, model: sevenpoint, objective: rms}
+  - {name: c, model: sevenpoint, objective: rms}
+)");
+  const test::CommandResult r =
+      test::run_cli("bench " + quoted(dir / "shared.yaml") + " --quiet --jobs 2 --repetitions 1 --plugin-path " +
+                    quoted(fs::path(CFW_FIXTURE_DIR) / "shared_state") + " --output " + quoted(dir / "out.json"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("ran at the same time") == std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench and run under mpirun: ranks that read other files, and any command but bench, are refused on every rank") {
+  if (test::run_shell("command -v mpirun >/dev/null 2>&1").exit_code != 0) return;  // no MPI launcher here
+  const std::string mpirun =
+      std::string("mpirun -np 2 --oversubscribe") + (::getuid() == 0 ? " --allow-run-as-root" : "") + " ";
+  const fs::path dir = test::fresh_directory("bench_mpi_inputs");
+  const std::string cases = "solvers: [nlopt:slsqp]\ncases:\n  - {name: a, model: sevenpoint, objective: rms}\n";
+  test::write_file(dir / "case_0.yaml", "description: rank 0's\n" + cases);
+  test::write_file(dir / "case_1.yaml", "description: rank 1's\n" + cases);
+  // Each rank reads the case file of its own rank number: the same command, other files.
+  const test::CommandResult mixed = test::run_shell(
+      mpirun + "sh -c '\"" + std::string(CFW_CLI) + "\" bench " + (dir / "case_").string() +
+      "$OMPI_COMM_WORLD_RANK.yaml --quiet --repetitions 1 --output " + (dir / "out.json").string() + "' 2>&1");
+  INFO(mixed.output);
+  CHECK(mixed.exit_code == 2);
+  CHECK(mixed.output.find("cfw bench under MPI: rank 1 of 2 read another case set (the case file, and the robot, "
+                          "trajectory and option files it names) than rank 0") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out.json"));
+  const test::CommandResult run = test::run_shell(mpirun + "'" + std::string(CFW_CLI) +
+                                                  "' run --model sevenpoint --objective rms --solver ipopt 2>&1");
+  INFO(run.output);
+  CHECK(run.exit_code == 2);
+  CHECK(run.output.find("cfw run was started by mpirun with 2 processes and would run 2 times") != std::string::npos);
+  CHECK(run.output.find("Table") == std::string::npos);  // nothing was solved
+  fs::remove_all(dir);
+}

@@ -110,7 +110,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
   SUBCASE("plugins") {
     check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/wrong_api", 3,
-                  "cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3");
+                  "cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/no_descriptor", 3,
                   "cfw_model_no_descriptor.so: not a cfw plugin");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/duplicate", 3, "duplicate model plugin 'twin'");
@@ -170,4 +170,15 @@ TEST_CASE("cli: a task set is reported task by task, and its RMS is over the dut
     const double a = quintic[j].get<double>(), b = via[j].get<double>();
     CHECK(json["rms"]["moment"][j].get<double>() == doctest::Approx(std::sqrt(0.75 * a * a + 0.25 * b * b)).epsilon(1e-12));
   }
+}
+
+TEST_CASE("cli: a command other than bench, started by an MPI launcher with 2 processes, is refused (it would run twice)") {
+  for (const char* launcher : {"OMPI_COMM_WORLD_SIZE=2", "PMI_SIZE=2"}) {
+    const cfw::test::CommandResult r = cfw::test::run_cli("run --model sevenpoint --objective rms --solver ipopt", launcher);
+    INFO(launcher << "\n" << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("error: cfw run was started by mpirun with 2 processes and would run 2 times: only cfw bench "
+                        "divides its work over MPI ranks; run cfw run without mpirun") != std::string::npos);
+  }
+  CHECK(cfw::test::run_cli("analyze", "OMPI_COMM_WORLD_SIZE=1").exit_code == 0);  // one process runs once
 }

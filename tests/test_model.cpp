@@ -56,7 +56,8 @@ TEST_CASE("sevenpoint: bounds and linear constraints of eq. (29b)") {
   const Parametrisation nonnegative = sevenpoint({{"nonnegative", "true"}, {"mass_max_factor", "2"}})->parametrise(robot);
   CHECK((nonnegative.lower.array() == 0).all());
   CHECK(nonnegative.linear.upper[0] == 2 * robot.links[0].mass);
-  CHECK_THROWS_WITH_AS(sevenpoint({{"mass_min_factor", "0"}}), doctest::Contains("mass_min_factor must be positive"),
+  CHECK_THROWS_WITH_AS(sevenpoint({{"mass_min_factor", "0"}}),
+                       doctest::Contains("option mass_min_factor=0 is invalid: out of range: expected a value in (0, 1e+06]"),
                        OptionError);
 }
 

@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <random>
 
 using namespace cfw;
@@ -396,7 +397,7 @@ TEST_CASE("models: options are declared with help text; bad values are OptionErr
     REQUIRE(!entry.info.options.empty());
     for (const OptionSpec& option : entry.info.options) CHECK(option.help.size() > 20);
   }
-  for (const std::string name : {"eightpoint", "fourpoint", "cloud"}) {
+  for (const std::string name : {"sevenpoint", "eightpoint", "fourpoint", "cloud"}) {
     INFO(name);
     OptionAssignments base;
     if (name == "cloud") base.emplace_back("points", example(kGrid));
@@ -408,7 +409,7 @@ TEST_CASE("models: options are declared with help text; bad values are OptionErr
     CHECK_THROWS_WITH_AS(make_model(name, with("nonnegative", "maybe")),
                          doctest::Contains(("model " + name + ": option nonnegative=maybe is invalid").c_str()), OptionError);
     CHECK_THROWS_WITH_AS(make_model(name, with("mass_min_factor", "0")),
-                         doctest::Contains(("model " + name + ": option mass_min_factor must be positive").c_str()), OptionError);
+                         doctest::Contains(("model " + name + ": option mass_min_factor=0 is invalid: out of range").c_str()), OptionError);
     CHECK_THROWS_WITH_AS(make_model(name, with("mass_max_factor", "0.5")),
                          doctest::Contains(("model " + name + ": option mass_max_factor (0.5) must be >= mass_min_factor").c_str()),
                          OptionError);
@@ -495,4 +496,31 @@ TEST_CASE("counterweight: ipopt and slsqp agree; the budget binds at 5 kg, not a
   CHECK(ipopt_z.optimized_objective == doctest::Approx(476.580555).epsilon(1e-9));
   CHECK(ipopt_z.summary.x.cwiseAbs().maxCoeff() < 1e-6);
   CHECK(slsqp_z.summary.x.cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("cloud: 2000 points per link is refused with the memory its objective would need, before building it") {
+  // 12000 variables: rms would hold 12 Gram matrices of 12001^2 doubles (13 GiB); this was
+  // std::bad_alloc, reported as the plugin's fault (exit 3).
+  const auto dir = test::fresh_directory("models_cloud_memory");
+  std::string text = "links:\n";
+  for (int link = 0; link < 6; ++link) {
+    text += "  - points: [";
+    for (int k = 0; k < 2000; ++k)
+      text += fmt::format("{}[{}, {}, {}]", k ? ", " : "", 0.01 * (k % 13) - 0.06, 0.01 * (k / 13 % 13) - 0.06,
+                          0.01 * (k / 169) - 0.06);
+    text += "]\n";
+  }
+  test::write_file(dir / "points.yaml", text);
+  const auto start = std::chrono::steady_clock::now();
+  const test::CommandResult r = test::run_cli("run --model cloud --model-opt points=" + (dir / "points.yaml").string() +
+                                              " --objective rms --solver ipopt --output " + (dir / "out.json").string());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("the objective's Gram matrices of 12001 x 12001 (12 of them, one per joint and force or moment, "
+                      "for 12000 design variables) would need about 12.9 GiB of memory, more than the limit of") !=
+        std::string::npos);
+  CHECK(seconds < 30);  // refused before any Gram matrix is built (measured: about 1 s)
+  CHECK_FALSE(std::filesystem::exists(dir / "out.json"));
+  std::filesystem::remove_all(dir);
 }

@@ -451,15 +451,18 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
     const char* message;
   };
   for (const Bad& bad : std::vector<Bad>{
-           {"torque", {{"weight", "-1"}}, "objective torque: option weight=-1 is invalid: weights must be non-negative"},
+           {"torque", {{"weight", "-1"}}, "objective torque: option weight=-1 is invalid: out of range: expected a value in [0, 1e+06]"},
+           {"rms", {{"force_weight", "1e308"}}, "objective rms: option force_weight=1e308 is invalid: out of range"},
+           {"max", {{"moment_weight", "1,2e6"}}, "objective max: option moment_weight=1,2e6 is invalid: out of range: 2e+06 is not in [0, 1e+06]"},
            {"torque", {{"weight", "1,nan"}}, "objective torque: option weight=1,nan is invalid"},
-           {"harmonic", {{"harmonics", "0"}}, "objective harmonic: option harmonics=0 is invalid: expected positive integers"},
+           {"harmonic", {{"harmonics", "0"}}, "objective harmonic: option harmonics=0 is invalid: out of range"},
            {"harmonic", {{"harmonics", "1.5"}}, "objective harmonic: option harmonics=1.5 is invalid"},
            {"harmonic", {{"harmonics", "2,2"}}, "objective harmonic: option harmonics=2,2 is invalid: harmonic 2 is listed twice"},
            {"harmonic", {{"form", "socp"}}, "objective harmonic: option form=socp is invalid: expected one of norm, epigraph"},
            {"harmonic", {{"form", "norm"}, {"floor", "1e-3"}}, "objective harmonic: option floor is only used by form=epigraph"},
            {"harmonic", {{"moment_weight", "-0.5"}}, "objective harmonic: option moment_weight=-0.5 is invalid"},
-           {"max", {{"floor", "0"}}, "objective max: option floor=0 is invalid: expected a positive number"},
+           {"max", {{"floor", "0"}}, "objective max: option floor=0 is invalid: out of range: expected a value in (0, 1e+06]"},
+           {"harmonic", {{"floor", "0"}}, "objective harmonic: option floor=0 is invalid: out of range: expected a value in (0, 1e+06]"},
            {"max", {{"force_weight", "1,-2"}}, "objective max: option force_weight=1,-2 is invalid"},
            {"max", {{"moment", "bearing"}}, "objective max: option moment=bearing is invalid"},
            {"sum", {}, "objective sum: option terms is required"},
@@ -586,4 +589,25 @@ TEST_CASE("sum: ipopt and slsqp agree on the PUMA for rms + torque and rms + max
     CHECK(ipopt.certificate.certified());
     CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
   }
+}
+
+TEST_CASE("max: per-sample rows beyond the memory limit are refused with their estimate before they are built") {
+  // The estimate is the check's, not the machine's: CFW_MEMORY_LIMIT makes 10^5 samples exceed it
+  // (at 10^6 samples and the default limit this was std::bad_alloc, exit 1).
+  const auto dir = test::fresh_directory("objectives_memory");
+  test::write_file(dir / "long.yaml", "type: cycloidal\nsamples: 100000\n");
+  const std::string run = "run --trajectory " + (dir / "long.yaml").string() + " --model sevenpoint --solver ipopt --output " +
+                          (dir / "out.json").string() + " --objective ";
+  const test::CommandResult max = test::run_cli(run + "max", "CFW_MEMORY_LIMIT=1G");
+  INFO(max.output);
+  CHECK(max.exit_code == 2);
+  CHECK(max.output.find("the objective's per-sample rows, 300000 x 41 (3 rows x 100000 samples) (12 of them, one per "
+                        "joint and force or moment, for 40 design variables) would need about 1.1 GiB of memory, more "
+                        "than the limit of 1.0 GiB") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "out.json"));
+  const test::CommandResult bogus = test::run_cli(run + "max", "CFW_MEMORY_LIMIT=lots");
+  CHECK(bogus.exit_code == 2);
+  CHECK(bogus.output.find("CFW_MEMORY_LIMIT: expected a positive number of bytes, optionally with K, M, G or T (e.g. "
+                          "64G), got 'lots'") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }

@@ -52,3 +52,22 @@ TEST_CASE("options: back-end keys pass through under the plugin's prefix") {
   CHECK_THROWS_WITH_AS(Options::parse("solver x", kSpecs, {{"ipopt.mu_init", "0.1"}}),
                        doctest::Contains("unknown option 'ipopt.mu_init'"), OptionError);
 }
+
+TEST_CASE("options: declared ranges are checked for integers, reals and each entry of a list") {
+  const std::vector<OptionSpec> specs{
+      {"tol", OptionType::real, "1e-8", "tolerance", {}, above(0)},
+      {"max_iter", OptionType::integer, "100", "iterations", {}, at_least(0, 1000)},
+      {"weights", OptionType::real_list, "0.5", "weights", {}, at_least(0, 1e6)},
+  };
+  CHECK(Options::parse("solver x", specs, {{"tol", "1e-300"}, {"max_iter", "1000"}, {"weights", "0,1e6"}})
+            .real_list("weights") == std::vector<double>{0, 1e6});
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", specs, {{"tol", "0"}}),
+                       "solver x: option tol=0 is invalid: out of range: expected a value in (0, inf)", OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", specs, {{"max_iter", "1001"}}),
+                       "solver x: option max_iter=1001 is invalid: out of range: expected a value in [0, 1000]",
+                       OptionError);
+  CHECK_THROWS_WITH_AS(Options::parse("solver x", specs, {{"weights", "1,1e308"}}),
+                       "solver x: option weights=1,1e308 is invalid: out of range: 1e+308 is not in [0, 1e+06]",
+                       OptionError);
+  CHECK(to_string(OptionRange{}).empty());
+}

@@ -3,6 +3,7 @@
 #include "plot.hpp"
 #include "progress.hpp"
 
+#include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/optimization.hpp>
@@ -30,12 +31,14 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -678,13 +681,25 @@ class Progress {
   std::mutex mutex_;
 };
 
-// Solver plugins whose solves may run concurrently in one process. Any other plugin's jobs run
-// one at a time (beside other plugins' jobs): Ipopt's linear solver MUMPS keeps global state and
-// crashes when two solves overlap, and a third-party plugin is not assumed to be re-entrant.
-bool reentrant(const std::string& plugin) { return plugin == "nlopt"; }
+// What a job's solve must not overlap with, from its solver's capabilities (reentrant,
+// shared_state): "" for nothing, else a tag that no two running jobs share. Two plugins on one
+// back-end library (e.g. MUMPS) share its tag. Asked of a solver made with the job's options, as
+// the back-end can depend on them (Ipopt's linear_solver).
+std::string exclusive_tag(const Plan& plan, const Job& job, const PluginRegistry& registry) {
+  const std::string& plugin = plan.solvers[job.solver_index].plugin;
+  SolverCapabilities can;
+  try {
+    const auto solver = registry.create_solver(plugin, job.solver_options);
+    can = call_plugin(plugin_label(PluginKind::solver, plugin), "capabilities", [&] { return solver->capabilities(); });
+  } catch (...) {
+    return "solver " + plugin;  // run_job meets the same fault and reports it
+  }
+  if (!can.shared_state.empty()) return "state " + can.shared_state;
+  return can.reentrant ? "" : "solver " + plugin;
+}
 
 // Runs `indices` of plan.jobs on `threads` threads, each taking the first job not yet started
-// whose solver plugin is free. After a job fails to set up, only jobs before it are started, so
+// whose exclusive tag is free. After a job fails to set up, only jobs before it are started, so
 // the first failure in job order is always found, whatever the threads' timing.
 std::map<std::size_t, JobResult> run_jobs(const Plan& plan, const std::vector<std::size_t>& indices, int threads,
                                           const PluginRegistry& registry, Progress& progress) {
@@ -692,7 +707,9 @@ std::map<std::size_t, JobResult> run_jobs(const Plan& plan, const std::vector<st
   std::vector<JobResult> results(n);
   std::vector<char> taken(n, 0), finished(n, 0);
   std::size_t first_failure = n;
-  std::set<std::string> busy;  // plugins with a solve running
+  std::vector<std::string> tags(n);
+  for (std::size_t k = 0; k < n; ++k) tags[k] = exclusive_tag(plan, plan.jobs[indices[k]], registry);
+  std::set<std::string> busy;  // tags with a solve running
   std::mutex mutex;
   std::condition_variable changed;
   const auto worker = [&] {
@@ -703,8 +720,7 @@ std::map<std::size_t, JobResult> run_jobs(const Plan& plan, const std::vector<st
       for (std::size_t k = 0; k < first_failure && !pick; ++k) {
         if (taken[k]) continue;
         pending = true;
-        const std::string& plugin = plan.solvers[plan.jobs[indices[k]].solver_index].plugin;
-        if (reentrant(plugin) || !busy.count(plugin)) pick = k;
+        if (tags[k].empty() || !busy.count(tags[k])) pick = k;
       }
       if (!pending) return;
       if (!pick) {
@@ -713,9 +729,8 @@ std::map<std::size_t, JobResult> run_jobs(const Plan& plan, const std::vector<st
       }
       const std::size_t k = *pick;
       const Job& job = plan.jobs[indices[k]];
-      const std::string& plugin = plan.solvers[job.solver_index].plugin;
       taken[k] = 1;
-      if (!reentrant(plugin)) busy.insert(plugin);
+      if (!tags[k].empty()) busy.insert(tags[k]);
       lock.unlock();
       JobResult result = run_job(plan, job, registry);
       progress.done(fmt::format("{} {}", plan.cases[job.case_index].name, plan.solvers[job.solver_index].spec));
@@ -723,7 +738,7 @@ std::map<std::size_t, JobResult> run_jobs(const Plan& plan, const std::vector<st
       if (result.error_code != 0) first_failure = std::min(first_failure, k);
       results[k] = std::move(result);
       finished[k] = 1;
-      busy.erase(plugin);
+      busy.erase(tags[k]);
       changed.notify_all();
     }
   };
@@ -749,7 +764,7 @@ bool launched_by_mpi() {
     if (std::getenv(variable) != nullptr) return true;
   return false;
 }
-[[maybe_unused]] int launcher_size() {
+int launcher_size() {
   for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
     if (const char* value = std::getenv(variable)) return std::max(1, std::atoi(value));
   return 1;
@@ -804,6 +819,12 @@ class Cluster {
 #endif
     return value;
   }
+  std::uint64_t broadcast(std::uint64_t value) const {
+#ifdef CFW_WITH_MPI
+    if (active_) MPI_Bcast(&value, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+#endif
+    return value;
+  }
   // Every rank's string, on rank 0 (empty elsewhere).
   std::vector<std::string> gather(const std::string& mine) const {
 #ifdef CFW_WITH_MPI
@@ -850,6 +871,88 @@ int agree(const Cluster& cluster, const std::exception_ptr& failure) {
     std::fprintf(stderr, "%s%s\n", code == code_internal ? "internal error: " : "error: ", message_of(failure).c_str());
   }
   return *first;
+}
+
+// FNV-1a over what a rank read, to tell whether two ranks read the same (a consistency check
+// between ranks of one run, not a defence against anyone).
+class Fingerprint {
+ public:
+  void add(const std::string& bytes) {
+    for (const unsigned char c : std::to_string(bytes.size()) + ":" + bytes) value_ = (value_ ^ c) * 1099511628211ull;
+  }
+  void add_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream contents;
+    contents << in.rdbuf();
+    add(in ? contents.str() : "(unreadable)");
+  }
+  void add_matrix(const Matrix& m) {
+    add(std::string(reinterpret_cast<const char*>(m.data()), static_cast<std::size_t>(m.size()) * sizeof(double)));
+  }
+  std::uint64_t value() const { return value_; }
+
+ private:
+  std::uint64_t value_ = 14695981039346656037ull;
+};
+
+// The case file, the robot and trajectory files it names, the samples loaded (which include what
+// task sets and CSV files hold) and every file an option names (points=FILE, mounts=FILE).
+std::uint64_t case_set_fingerprint(const Plan& plan) {
+  Fingerprint f;
+  f.add_file(plan.file);
+  for (const Case& c : plan.cases) {
+    for (const std::string& file : {c.robot_file, c.trajectory_file})
+      if (!file.empty()) f.add_file(file);
+    const Trajectory& t = c.request.trajectory;
+    f.add_matrix(t.time);
+    for (const Matrix* m : {&t.q, &t.qd, &t.qdd}) f.add_matrix(*m);
+    for (const OptionAssignments* options : {&c.request.model_options, &c.request.objective_options})
+      for (const auto& [key, value] : *options) {
+        std::error_code error;
+        f.add(key + "=" + value);
+        if (fs::is_regular_file(value, error)) f.add_file(value);
+      }
+  }
+  return f.value();
+}
+
+// Each plugin the plan uses: its name, version and file contents.
+std::uint64_t plugin_set_fingerprint(const Plan& plan, const PluginRegistry& registry) {
+  std::set<std::pair<PluginKind, std::string>> used;
+  for (const Case& c : plan.cases) {
+    used.emplace(PluginKind::model, c.model);
+    used.emplace(PluginKind::objective, c.objective);
+  }
+  for (const SolverSpec& s : plan.solvers) used.emplace(PluginKind::solver, s.plugin);
+  Fingerprint f;
+  for (const auto& [kind, name] : used) {
+    const PluginEntry entry = registry.find(kind, name);
+    f.add(to_string(kind) + " " + name + " " + entry.info.version);
+    f.add_file(entry.file);
+  }
+  return f.value();
+}
+
+// Under MPI every rank must have read the same case set and loaded the same plugins, or the
+// gathered results would mix problems: each rank compares its fingerprints with rank 0's.
+std::exception_ptr same_inputs_as_root(const Cluster& cluster, const Plan& plan, const PluginRegistry& registry) {
+  if (cluster.size() == 1) return nullptr;
+  const char* const what[] = {"case set (the case file, and the robot, trajectory and option files it names)",
+                              "plugin set (the plugin files the cases use)"};
+  std::uint64_t mine[] = {0, 0};
+  std::exception_ptr failure;
+  try {
+    mine[0] = case_set_fingerprint(plan);
+    mine[1] = plugin_set_fingerprint(plan, registry);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  for (int k = 0; k < 2; ++k)  // every rank takes part in both broadcasts, failed or not
+    if (cluster.broadcast(mine[k]) != mine[k] && !failure)
+      failure = std::make_exception_ptr(InputError(fmt::format(
+          "cfw bench under MPI: rank {} of {} read another {} than rank 0: every rank must read the same files",
+          cluster.rank(), cluster.size(), what[k])));
+  return failure;
 }
 
 // --- analysis --------------------------------------------------------------------------------
@@ -1195,6 +1298,8 @@ void add_options(CLI::App& command, Settings& settings) {
 
 void check_case_file(const Settings& settings, const PluginRegistry& registry) { read_plan(settings, registry); }
 
+int mpi_processes() { return launcher_size(); }
+
 int run(const Settings& settings) {
   const auto start = std::chrono::steady_clock::now();
   Cluster cluster;
@@ -1223,6 +1328,7 @@ int run(const Settings& settings) {
     failure = std::current_exception();
   }
   if (const int code = agree(cluster, failure)) return code;
+  if (const int code = agree(cluster, same_inputs_as_root(cluster, plan, registry))) return code;
 
   // Phase 2: this rank's jobs (round-robin over the ranks) on its threads.
   std::vector<std::size_t> mine;

@@ -40,4 +40,8 @@ int run(const Settings& settings);
 // their options, robots, trajectories), throwing the same errors; the case-file fuzz target's entry.
 void check_case_file(const Settings& settings, const PluginRegistry& registry);
 
+// The number of processes mpirun started (1 when not under mpirun), from the launcher's
+// environment: other commands refuse to run more than once over.
+int mpi_processes();
+
 }  // namespace cfw::bench

@@ -267,6 +267,16 @@ int describe_command(const std::string& name, const std::vector<std::string>& pl
   return exit_success;
 }
 
+// Only cfw bench divides its work over MPI ranks: any other command under mpirun -np N would run
+// N times over, N processes writing the same outputs. Refused on every rank (README.md, "MPI").
+void refuse_mpi_launch(const std::string& command) {
+  const int processes = cfw::bench::mpi_processes();
+  if (processes > 1)
+    throw cfw::InputError(fmt::format("cfw {0} was started by mpirun with {1} processes and would run {1} times: only "
+                                      "cfw bench divides its work over MPI ranks; run cfw {0} without mpirun",
+                                      command, processes));
+}
+
 // `cfw help COMMAND` prints what `cfw COMMAND --help` prints; `cfw help` what `cfw --help` does.
 int help_command(const CLI::App& app, const std::string& command) {
   if (command.empty()) {
@@ -360,6 +370,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (!*bench) refuse_mpi_launch(app.get_subcommands().front()->get_name());
     if (*run)
       return run_command(run_input, run_plot, run_display, model, objective, solver, model_options, objective_options,
                          solver_options, evaluation, time_limit);

@@ -240,6 +240,7 @@ std::string plugin_text(const PluginEntry& entry) {
     out += fmt::format("  option {} ({}, default {}): {}", option.name, to_string(option.type),
                        option.default_value.empty() ? "\"\"" : option.default_value, option.help);
     if (!option.choices.empty()) out += fmt::format(" [{}]", fmt::join(option.choices, "|"));
+    if (const std::string range = to_string(option.range); !range.empty()) out += "; range " + range;
     out += "\n";
   }
   if (!info.native_option_prefix.empty())

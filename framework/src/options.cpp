@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 namespace cfw {
 
@@ -19,6 +20,13 @@ std::string to_string(OptionType type) {
     case OptionType::real_list: return "real list";
   }
   return "?";
+}
+
+std::string to_string(const OptionRange& range) {
+  if (range.min == -std::numeric_limits<double>::infinity() && range.max == std::numeric_limits<double>::infinity())
+    return "";
+  return fmt::format("{}{:g}, {:g}{}", range.min_open ? "(" : "[", range.min, range.max,
+                     range.max == std::numeric_limits<double>::infinity() ? ")" : "]");
 }
 
 std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& what) {
@@ -61,6 +69,19 @@ bool parse_real_list(const std::string& text, std::vector<double>& values) {
   }
 }
 
+bool in_range(const OptionRange& range, double value) {
+  return (range.min_open ? value > range.min : value >= range.min) && value <= range.max;
+}
+
+// The declared range, checked here for every plugin (README.md, "Plugin options").
+std::string out_of_range_reason(const OptionRange& range, const std::vector<double>& values) {
+  for (const double value : values)
+    if (!in_range(range, value))
+      return values.size() == 1 ? fmt::format("out of range: expected a value in {}", to_string(range))
+                                : fmt::format("out of range: {:g} is not in {}", value, to_string(range));
+  return "";
+}
+
 // Checks one value against its spec; returns an empty string or the reason it is invalid.
 std::string invalid_reason(const OptionSpec& spec, const std::string& value) {
   bool b;
@@ -69,10 +90,15 @@ std::string invalid_reason(const OptionSpec& spec, const std::string& value) {
   std::vector<double> list;
   switch (spec.type) {
     case OptionType::boolean: return parse_bool(value, b) ? "" : "expected true or false";
-    case OptionType::integer: return parse_integer(value, i) ? "" : "expected an integer";
-    case OptionType::real: return parse_real(value, r) ? "" : "expected a finite number";
+    case OptionType::integer:
+      if (!parse_integer(value, i)) return "expected an integer";
+      return out_of_range_reason(spec.range, {static_cast<double>(i)});
+    case OptionType::real:
+      if (!parse_real(value, r)) return "expected a finite number";
+      return out_of_range_reason(spec.range, {r});
     case OptionType::real_list:
-      return parse_real_list(value, list) ? "" : "expected finite numbers separated by commas";
+      if (!parse_real_list(value, list)) return "expected finite numbers separated by commas";
+      return out_of_range_reason(spec.range, list);
     case OptionType::choice:
       for (const auto& choice : spec.choices)
         if (choice == value) return "";

@@ -1,3 +1,5 @@
+#include "memory.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/reactions.hpp>
 
@@ -18,7 +20,19 @@ ReactionModel::ReactionModel(const Regressor& regressor, const Parametrisation& 
   map_ << parametrisation.map, parametrisation.offset;
 }
 
+// Objectives keep one matrix per joint and quantity (force, moment), so each request is checked
+// as that many: the first one already refuses a problem too large, before anything is built.
+void ReactionModel::require_terms_memory(double bytes_per_term, const std::string& what) const {
+  const Index terms = 2 * joint_count();
+  require_memory(static_cast<double>(terms) * bytes_per_term,
+                 fmt::format("the objective's {} ({} of them, one per joint and force or moment, for {} design "
+                             "variables)",
+                             what, terms, variable_count()));
+}
+
 Matrix ReactionModel::mean_square_gram(Index joint, const std::vector<Index>& rows) const {
+  const double size = static_cast<double>(map_.cols());
+  require_terms_memory(size * size * sizeof(double), fmt::format("Gram matrices of {} x {}", map_.cols(), map_.cols()));
   const Index columns = kLinkParameters * (joint_count() - joint);
   Matrix gram = Matrix::Zero(columns, columns);
   for (const Index r : rows) gram += regressor_.row_gram(joint, r);
@@ -27,6 +41,10 @@ Matrix ReactionModel::mean_square_gram(Index joint, const std::vector<Index>& ro
 }
 
 Matrix ReactionModel::affine_rows(Index joint, const std::vector<Index>& rows) const {
+  const Index height = static_cast<Index>(rows.size()) * sample_count();
+  require_terms_memory(static_cast<double>(height) * static_cast<double>(map_.cols()) * sizeof(double),
+                       fmt::format("per-sample rows, {} x {} ({} rows x {} samples)", height, map_.cols(), rows.size(),
+                                   sample_count()));
   const auto map = map_.bottomRows(kLinkParameters * (joint_count() - joint));
   return regressor_.rows(joint, rows) * map;
 }

@@ -1,6 +1,7 @@
 // The reaction regressor, built with a body-frame recursion of its own (it shares no dynamics
 // code with the direct path in dynamics.cpp, so the tests comparing them mean something).
 #include "kinematics.hpp"
+#include "memory.hpp"
 
 #include <cfw/dynamics.hpp>
 #include <cfw/error.hpp>
@@ -101,12 +102,25 @@ void visit_samples(const Robot& robot, const Trajectory& trajectory, Index first
 // enough that the buffers stay in cache.
 constexpr Index kChunk = 128;
 
+// The Gram matrices and chunk buffers of every joint: joint i's cover the 10(n-i) parameters of
+// links i..n, so the whole grows with n^3.
+double regressor_bytes(Index joints) {
+  double doubles = 0;
+  for (Index i = 0; i < joints; ++i) {
+    const double columns = static_cast<double>(kLinkParameters * (joints - i));
+    doubles += kWrenchRows * (columns * columns + kChunk * columns);
+  }
+  return doubles * sizeof(double);
+}
+
 }  // namespace
 
 Regressor::Regressor(const Robot& robot, const Trajectory& trajectory)
     : robot_(robot), trajectory_(trajectory) {
   const Index n = robot.joint_count(), N = trajectory.sample_count();
   require_same_joints(trajectory, robot.source, robot.joint_count());
+  require_memory(regressor_bytes(n), fmt::format("the reaction regressor of {} links ({} Gram matrices of up to {} x {})",
+                                                 n, kWrenchRows * n, kLinkParameters * n, kLinkParameters * n));
   for (const Link& link : robot.links) joint_types_.push_back(link.joint);
   grams_.resize(n);
   std::vector<RowMatrix> chunks(n);  // row r * kChunk + s: wrench row r at the chunk's sample s

@@ -1,3 +1,4 @@
+#include "memory.hpp"
 #include "yaml_fields.hpp"
 
 #include <cfw/io.hpp>
@@ -389,12 +390,18 @@ std::string field_name(const std::string& parent, const std::string& key) {
 // More would not fit in memory (the reactions keep several numbers per sample and joint).
 constexpr Index kMaxSamples = 1000000;
 
-Index read_samples(const yaml::Context& c, const YAML::Node& root) {
+// Numbers kept per sample and joint: the motion (q, qd, qdd), and its reactions when analysed
+// (the wrench and five magnitudes, ReactionHistory).
+constexpr double kNumbersPerSampleAndJoint = 14;
+
+Index read_samples(const yaml::Context& c, const YAML::Node& root, Index joints) {
   const YAML::Node node = root["samples"];
-  if (!node) return 1001;
-  const Index samples = yaml::integer(c, node, "samples");
+  const Index samples = node ? yaml::integer(c, node, "samples") : 1001;
   if (samples < 2) c.fail(node, "samples", fmt::format("must be at least 2, got {}", samples));
   if (samples > kMaxSamples) c.fail(node, "samples", fmt::format("must be at most {}, got {}", kMaxSamples, samples));
+  require_memory(static_cast<double>(samples) * static_cast<double>(joints) * kNumbersPerSampleAndJoint * sizeof(double),
+                 fmt::format("{}: {} samples x {} joints (the motion and its reactions, {} numbers each)", c.file,
+                             samples, joints, kNumbersPerSampleAndJoint));
   return samples;
 }
 
@@ -535,6 +542,7 @@ Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index j
   const YAML::Node tasks = yaml::required(c, root, "", "tasks");
   if (!tasks.IsSequence() || tasks.size() == 0) c.fail(tasks, "tasks", "expected a non-empty list of tasks");
   std::vector<NamedTrajectory> parts;
+  Index samples = 0;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const std::string field = fmt::format("tasks[{}]", k);
     const YAML::Node task = tasks[k];
@@ -552,6 +560,13 @@ Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index j
     if (is_task_set_file(path.string()))
       c.fail(file, field + ".trajectory", fmt::format("'{}' is itself a task set; task sets do not nest", path.string()));
     part.trajectory = load_trajectory_file(path.string(), joints);
+    // The cap of one trajectory holds for the whole set, checked task by task so that a set of
+    // many large tasks is refused before it is all in memory.
+    samples += part.trajectory.sample_count();
+    if (samples > kMaxSamples)
+      c.fail(file, field + ".trajectory",
+             fmt::format("the task set has {} samples with this task, more than the {} allowed in all", samples,
+                         kMaxSamples));
     parts.push_back(std::move(part));
   }
   return combine_tasks(parts, c.file);
@@ -568,14 +583,14 @@ Trajectory load_yaml_trajectory(const std::string& path, Index joints) {
     std::vector<CycloidalJoint> cycloidal;
     for (const auto& joint : read_point_to_point(c, root, joints, "period"))
       cycloidal.push_back({joint.start, joint.end, joint.time});
-    trajectory = cycloidal_trajectory(cycloidal, read_samples(c, root));
+    trajectory = cycloidal_trajectory(cycloidal, read_samples(c, root, joints));
   } else if (type == "quintic") {
     std::vector<QuinticJoint> quintic;
     for (const auto& joint : read_point_to_point(c, root, joints, "duration"))
       quintic.push_back({joint.start, joint.end, joint.time});
-    trajectory = quintic_trajectory(quintic, read_samples(c, root));
+    trajectory = quintic_trajectory(quintic, read_samples(c, root, joints));
   } else if (type == "via") {
-    trajectory = via_trajectory(read_via_joints(c, root, joints), read_samples(c, root));
+    trajectory = via_trajectory(read_via_joints(c, root, joints), read_samples(c, root, joints));
   } else if (type == "csv") {
     trajectory = load_referenced_csv(c, root, joints);
   } else if (type == "tasks") {

@@ -1,6 +1,7 @@
 // Declared plugin options: one table per plugin drives validation, help text and docs.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -10,15 +11,30 @@ namespace cfw {
 
 enum class OptionType { boolean, integer, real, text, choice, real_list };
 
+// The values an integer, real or real-list option (each entry) accepts, checked by Options::parse
+// so that plugins need not: min <= value <= max, or min < value when min_open.
+struct OptionRange {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_open = false;
+};
+inline OptionRange at_least(double min, double max = std::numeric_limits<double>::infinity()) {
+  return {min, max, false};
+}
+inline OptionRange above(double min, double max = std::numeric_limits<double>::infinity()) { return {min, max, true}; }
+
 struct OptionSpec {
   std::string name;
   OptionType type = OptionType::text;
   std::string default_value;         // as the user would write it
   std::string help;
   std::vector<std::string> choices;  // for OptionType::choice
+  OptionRange range;                 // for integer, real and real_list
 };
 
 std::string to_string(OptionType type);
+// "[0, 1e+09]", "(0, inf)"; empty when the range is unlimited.
+std::string to_string(const OptionRange& range);
 
 using OptionAssignments = std::vector<std::pair<std::string, std::string>>;
 

@@ -6,6 +6,7 @@
 #include <cfw/types.hpp>
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace cfw {
@@ -34,6 +35,9 @@ class ReactionModel {
   Matrix insensitive_directions() const;
 
  private:
+  // Refuses (InputError) a request when an objective holding one such matrix per joint and
+  // quantity would exceed the memory limit (memory.hpp).
+  void require_terms_memory(double bytes_per_term, const std::string& what) const;
   const Regressor& regressor_;
   Matrix map_;  // [map | offset]: 10n x (variables+1)
 };

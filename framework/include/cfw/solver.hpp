@@ -60,6 +60,12 @@ struct SolverCapabilities {
   bool equalities = true;             // linear or nonlinear rows with lower == upper
   bool uses_gradient = true;          // informational: false for derivative-free methods
   std::string hint;
+  // Whether solves may overlap in one process (cfw bench --jobs). `shared_state` names back-end
+  // library state that solves share whatever plugin runs them (e.g. "mumps": MUMPS keeps global
+  // state), and no two solves with the same tag run at once. Without a tag, a solver that is not
+  // reentrant runs one solve at a time; a reentrant one any number.
+  bool reentrant = false;
+  std::string shared_state;
 };
 
 class Solver {

@@ -102,8 +102,17 @@ inline std::vector<OptionSpec> mass_options() {
            "bound every point mass at >= 0, which makes every design physically realizable (false: signed masses, "
            "the paper's formulation)",
            {}},
-          {"mass_min_factor", OptionType::real, "1", "each link's total mass >= this x its original mass (> 0)", {}},
-          {"mass_max_factor", OptionType::real, "5", "each link's total mass <= this x its original mass (>= mass_min_factor)", {}}};
+          {"mass_min_factor", OptionType::real, "1", "each link's total mass >= this x its original mass", {},
+           above(0, 1e6)},
+          {"mass_max_factor", OptionType::real, "5",
+           "each link's total mass <= this x its original mass (>= mass_min_factor)", {}, above(0, 1e6)}};
+}
+
+// What the two mass-factor ranges cannot say: the upper factor is not below the lower one.
+inline void check_mass_factors(const std::string& plugin, double mass_min_factor, double mass_max_factor) {
+  if (!(mass_max_factor >= mass_min_factor))
+    throw OptionError(fmt::format("model {}: option mass_max_factor ({}) must be >= mass_min_factor ({})", plugin,
+                                  mass_max_factor, mass_min_factor));
 }
 
 // A point-set model: subclasses give the positions, this class builds the parametrisation.
@@ -114,11 +123,7 @@ class PointSetModel : public Model {
         nonnegative_(options.boolean("nonnegative")),
         mass_min_factor_(options.real("mass_min_factor")),
         mass_max_factor_(options.real("mass_max_factor")) {
-    if (!(mass_min_factor_ > 0))
-      throw OptionError(fmt::format("model {}: option mass_min_factor must be positive, got {}", plugin_, mass_min_factor_));
-    if (!(mass_max_factor_ >= mass_min_factor_))
-      throw OptionError(fmt::format("model {}: option mass_max_factor ({}) must be >= mass_min_factor ({})", plugin_,
-                                    mass_max_factor_, mass_min_factor_));
+    check_mass_factors(plugin_, mass_min_factor_, mass_max_factor_);
   }
 
   // Per link: the point masses A_i m_i (no offset); bounds from `nonnegative`; one linear

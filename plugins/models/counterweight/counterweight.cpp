@@ -22,10 +22,6 @@ class CounterweightModel final : public cfw::Model {
       throw cfw::OptionError("model counterweight: option budget is required: the added mass allowed per link, kg "
                              "(one value for every link, or one per link: --model-opt budget=2 or budget=0,3,2,0,0,0)");
     budget_ = options.real_list("budget");
-    for (std::size_t i = 0; i < budget_.size(); ++i)
-      if (!(budget_[i] >= 0))
-        throw cfw::OptionError(fmt::format("model counterweight: option budget: value {} is {}, must be >= 0 kg", i + 1,
-                                           budget_[i]));
     if (options.text("mounts").empty())
       throw cfw::OptionError("model counterweight: option mounts is required: a YAML file of each link's mounting "
                              "positions (--model-opt mounts=FILE)");
@@ -44,7 +40,8 @@ class CounterweightModel final : public cfw::Model {
               "a link may have none)",
               {}},
              {"budget", OptionType::real_list, "",
-              "added mass allowed per link, kg, >= 0 (required): one value for every link or one per link", {}}},
+              "added mass allowed per link, kg, >= 0 (required): one value for every link or one per link", {},
+              cfw::at_least(0, 1e6)}},
             ""};
   }
 

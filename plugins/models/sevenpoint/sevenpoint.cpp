@@ -1,6 +1,8 @@
 // The paper's seven point-mass model (section II): per link, point masses at seven vertices of a
 // box centred at the link frame origin O_{i+1}, with half-sides from eqs. (11)-(13) applied to
 // the inertia about O_{i+1}. The design variables are the 7n point masses.
+#include "../cloud/point_set.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
 
@@ -36,20 +38,15 @@ class SevenPointModel final : public cfw::Model {
       : nonnegative_(options.boolean("nonnegative")),
         mass_min_factor_(options.real("mass_min_factor")),
         mass_max_factor_(options.real("mass_max_factor")) {
-    if (!(mass_min_factor_ > 0))
-      throw cfw::OptionError(fmt::format("model sevenpoint: mass_min_factor must be positive, got {}", mass_min_factor_));
+    cfw::point_set::check_mass_factors("sevenpoint", mass_min_factor_, mass_max_factor_);
   }
 
   static cfw::PluginInfo info() {
-    using cfw::OptionType;
     return {cfw::PluginKind::model,
             "sevenpoint",
             "1.0.0",
             "the paper's seven equimomental point masses per link, at box vertices centred at O_{i+1}",
-            {{"nonnegative", OptionType::boolean, "false",
-              "bound every point mass at >= 0 (false: signed masses, the paper's formulation)", {}},
-             {"mass_min_factor", OptionType::real, "1", "each link's total mass >= this x its original mass", {}},
-             {"mass_max_factor", OptionType::real, "5", "each link's total mass <= this x its original mass", {}}},
+            cfw::point_set::mass_options(),
             ""};
   }
 

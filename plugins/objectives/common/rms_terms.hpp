@@ -18,15 +18,9 @@
 
 namespace cfw::objectives {
 
-// A list-of-weights option, refused when any is negative.
-inline std::vector<double> non_negative_weights(const Options& options, const std::string& owner, const char* name) {
-  std::vector<double> values = options.real_list(name);
-  for (double v : values)
-    if (v < 0)
-      throw OptionError(fmt::format("{}: option {}={} is invalid: weights must be non-negative", owner, name,
-                                    options.text(name)));
-  return values;
-}
+// The range of every weight option (checked by Options::parse): relative weights need no more,
+// and a larger one can make the weighted sum overflow to inf.
+inline const OptionRange kWeightRange = at_least(0, 1e6);
 
 // One value for every item, or one per item (`what`: "joint", "harmonic").
 inline Vector spread_weights(const std::vector<double>& values, const std::string& owner, const char* name, Index count,

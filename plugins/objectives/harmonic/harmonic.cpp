@@ -37,21 +37,17 @@ const char* const kOwner = "objective harmonic";
 class HarmonicObjective final : public cfw::Objective {
  public:
   explicit HarmonicObjective(const cfw::Options& options)
-      : force_weights_(cfw::objectives::non_negative_weights(options, kOwner, "force_weight")),
-        moment_weights_(cfw::objectives::non_negative_weights(options, kOwner, "moment_weight")),
-        harmonic_weights_(cfw::objectives::non_negative_weights(options, kOwner, "harmonic_weight")),
+      : force_weights_(options.real_list("force_weight")),
+        moment_weights_(options.real_list("moment_weight")),
+        harmonic_weights_(options.real_list("harmonic_weight")),
         mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full),
         epigraph_(options.text("form") == "epigraph"),
         floor_(options.real("floor")) {
-    if (!(floor_ > 0))
-      throw cfw::OptionError(fmt::format("{}: option floor={} is invalid: expected a positive number", kOwner,
-                                         options.text("floor")));
     if (options.is_given("floor") && !epigraph_)
       throw cfw::OptionError(fmt::format("{}: option floor is only used by form=epigraph", kOwner));
     for (double k : options.real_list("harmonics")) {
-      if (!(k >= 1) || k != std::floor(k) || k > 1e6)
-        throw cfw::OptionError(fmt::format("{}: option harmonics={} is invalid: expected positive integers separated by "
-                                           "commas, got {}",
+      if (k != std::floor(k))
+        throw cfw::OptionError(fmt::format("{}: option harmonics={} is invalid: expected whole numbers, got {}",
                                            kOwner, options.text("harmonics"), k));
       for (long seen : harmonics_)
         if (seen == static_cast<long>(k))
@@ -69,10 +65,14 @@ class HarmonicObjective final : public cfw::Objective {
             "weighted sum of the amplitudes of listed harmonics of every joint's reaction force and moment vectors "
             "(per task, by duty-cycle share)",
             {{"harmonics", OptionType::real_list, "1,2,3",
-              "harmonic numbers k (positive integers): c_k = (2/T) int v(t) exp(-2 pi i k t/T) dt over each task", {}},
-             {"force_weight", OptionType::real_list, "0.5", "weight of each joint's force amplitudes: one value or one per joint", {}},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's moment amplitudes: one value or one per joint", {}},
-             {"harmonic_weight", OptionType::real_list, "1", "weight of each listed harmonic: one value or one per harmonic", {}},
+              "harmonic numbers k (positive integers): c_k = (2/T) int v(t) exp(-2 pi i k t/T) dt over each task", {},
+              cfw::at_least(1, 1e6)},
+             {"force_weight", OptionType::real_list, "0.5", "weight of each joint's force amplitudes: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
+             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's moment amplitudes: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
+             {"harmonic_weight", OptionType::real_list, "1", "weight of each listed harmonic: one value or one per harmonic",
+              {}, cfw::objectives::kWeightRange},
              {"moment", OptionType::choice, "full",
               "full: the moment vector with the drive torque; constraint: the part the bearings carry (and the force "
               "without its component along a prismatic axis)",
@@ -85,7 +85,7 @@ class HarmonicObjective final : public cfw::Objective {
              {"floor", OptionType::real, "1e-4",
               "form=epigraph: lower bound of every amplitude's bound variable, in N or N m (the constraint "
               "|c|^2/t - t <= 0 needs t > 0)",
-              {}}},
+              {}, cfw::above(0, 1e6)}},
             ""};
   }
 

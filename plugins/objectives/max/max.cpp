@@ -58,15 +58,11 @@ const char* const kOwner = "objective max";
 class MaxObjective final : public cfw::Objective {
  public:
   explicit MaxObjective(const cfw::Options& options)
-      : force_weights_(cfw::objectives::non_negative_weights(options, kOwner, "force_weight")),
-        moment_weights_(cfw::objectives::non_negative_weights(options, kOwner, "moment_weight")),
+      : force_weights_(options.real_list("force_weight")),
+        moment_weights_(options.real_list("moment_weight")),
         mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full),
         floor_(options.real("floor")),
-        screen_(options.boolean("screen")) {
-    if (!(floor_ > 0))
-      throw cfw::OptionError(fmt::format("{}: option floor={} is invalid: expected a positive number", kOwner,
-                                         options.text("floor")));
-  }
+        screen_(options.boolean("screen")) {}
 
   static cfw::PluginInfo info() {
     using cfw::OptionType;
@@ -75,8 +71,10 @@ class MaxObjective final : public cfw::Objective {
             "1.0.0",
             "weighted sum of the peak (over all samples) reaction force and moment magnitudes at every joint, "
             "in epigraph form: one peak variable per term, one smooth convex constraint per term and sample",
-            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's peak force: one value or one per joint", {}},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's peak moment: one value or one per joint", {}},
+            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's peak force: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
+             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's peak moment: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
              {"moment", OptionType::choice, "full",
               "full: |n| with the drive torque (the paper); constraint: the part the bearings carry (and the force "
               "without its component along a prismatic axis)",
@@ -84,7 +82,7 @@ class MaxObjective final : public cfw::Objective {
              {"floor", OptionType::real, "1e-4",
               "lower bound of every peak variable, in N or N m (the constraint |v|^2/s - s <= 0 needs s > 0); a peak "
               "the optimum would push below it stays at it",
-              {}},
+              {}, cfw::above(0, 1e6)},
              {"screen", OptionType::boolean, "true",
               "true: give the solver the constraints of a working set of samples (each term's local maxima in time), "
               "re-solving with the samples that exceed their peak added until none does; false: every sample's",

@@ -27,8 +27,10 @@ class RmsObjective final : public cfw::Objective {
             "rms",
             "1.0.0",
             "weighted sum of the RMS constraint force and moment magnitudes at every joint (eq. 21)",
-            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's RMS force: one value or one per joint", {}},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's RMS moment: one value or one per joint", {}},
+            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's RMS force: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
+             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's RMS moment: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
              {"moment", OptionType::choice, "full",
               "full: |n| with the drive torque (the paper); constraint: the part the bearings carry", {"full", "constraint"}}},
             ""};
@@ -61,8 +63,6 @@ class RmsObjective final : public cfw::Objective {
 
  private:
   Vector per_joint(const std::vector<double>& values, const char* name, Index joints) const {
-    for (double v : values)
-      if (v < 0) throw cfw::OptionError(fmt::format("objective rms: {} must be non-negative, got {}", name, v));
     return cfw::objectives::spread_weights(values, "objective rms", name, joints);
   }
 

@@ -19,7 +19,7 @@ const char* const kOwner = "objective torque";
 class TorqueObjective final : public cfw::Objective {
  public:
   explicit TorqueObjective(const cfw::Options& options)
-      : weights_given_(cfw::objectives::non_negative_weights(options, kOwner, "weight")) {}
+      : weights_given_(options.real_list("weight")) {}
 
   static cfw::PluginInfo info() {
     using cfw::OptionType;
@@ -27,7 +27,8 @@ class TorqueObjective final : public cfw::Objective {
             "torque",
             "1.0.0",
             "weighted sum of the RMS drive torque (revolute) or force (prismatic) at every joint",
-            {{"weight", OptionType::real_list, "1", "weight of each joint's RMS drive effort: one value or one per joint", {}},
+            {{"weight", OptionType::real_list, "1", "weight of each joint's RMS drive effort: one value or one per joint",
+              {}, cfw::objectives::kWeightRange},
              {"moment", OptionType::choice, "full",
               "the moment the report tables and figures show (full: |n| with the drive torque; constraint: the part "
               "the bearings carry); the drive effort itself does not depend on it",

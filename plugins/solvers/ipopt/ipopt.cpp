@@ -10,8 +10,11 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -84,6 +87,26 @@ StatusMeaning meaning(Ipopt::ApplicationReturnStatus status) {
   }
   return {S::failed, "Unknown", "Ipopt returned an unknown status."};
 }
+
+// Keeps what Ipopt reports at error level (e.g. why it refused an option when it solved), which
+// the console journal at print_level 0 does not show.
+class ErrorJournal : public Ipopt::Journal {
+ public:
+  ErrorJournal() : Journal("cfw_errors", Ipopt::J_ERROR) {}
+  std::string take() { return std::exchange(text_, std::string()); }
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* text) override { text_ += text; }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format, va_list arguments) override {
+    char buffer[4096];
+    std::vsnprintf(buffer, sizeof buffer, format, arguments);
+    text_ += buffer;
+  }
+  void FlushBufferImpl() override {}
+
+ private:
+  std::string text_;
+};
 
 // The problem as Ipopt sees it: constraints are the linear rows followed by the nonlinear ones.
 class ProblemAdapter : public Ipopt::TNLP {
@@ -269,11 +292,11 @@ class IpoptSolver : public cfw::Solver {
             "ipopt",
             "1.0.0",
             "Interior-point NLP solver Ipopt with exact or limited-memory Hessian",
-            {{"tol", OptionType::real, "1e-10", "Ipopt's relative convergence tolerance (tol)", {}},
-             {"max_iter", OptionType::integer, "3000", "maximum number of Ipopt iterations", {}},
+            {{"tol", OptionType::real, "1e-10", "Ipopt's relative convergence tolerance (tol)", {}, cfw::above(0)},
+             {"max_iter", OptionType::integer, "3000", "maximum number of Ipopt iterations", {}, cfw::at_least(0)},
              {"print_level", OptionType::integer, "0",
-              "Ipopt's output verbosity on stdout, 0 (silent) to 12", {}},
-             {"max_cpu_time", OptionType::real, "1e6", "CPU-time limit in seconds", {}},
+              "Ipopt's output verbosity on stdout, 0 (silent) to 12", {}, cfw::at_least(0, 12)},
+             {"max_cpu_time", OptionType::real, "1e6", "CPU-time limit in seconds", {}, cfw::above(0)},
              {"mu_strategy", OptionType::choice, "adaptive",
               "barrier-parameter update; with the small bound_push below, adaptive takes the fewest iterations",
               {"adaptive", "monotone"}},
@@ -281,8 +304,10 @@ class IpoptSolver : public cfw::Solver {
              // 1e-2 into the interior creates an infeasibility that its filter then trades for large
              // objective increases along the nearly flat directions of redundant point-mass designs,
              // and the iterates can diverge; a small push keeps the start where it is.
-             {"bound_push", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (absolute)", {}},
-             {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {}}},
+             {"bound_push", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (absolute)", {},
+              cfw::above(0)},
+             {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {},
+              cfw::above(0, 0.5)}},
             "ipopt"};
   }
 
@@ -291,6 +316,7 @@ class IpoptSolver : public cfw::Solver {
     // Evaluations do not throw through Ipopt (ProblemAdapter::guarded); anything else that
     // escapes Ipopt's own code reaches solve()'s handlers instead of NonIpopt_Exception_Thrown.
     application_->RethrowNonIpoptException(true);
+    application_->Jnlst()->AddJournal(Ipopt::GetRawPtr(errors_));
     set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
     for (const auto& spec : info().options) set(spec.name, options.text(spec.name), spec.name);
     std::string option_file;
@@ -300,6 +326,7 @@ class IpoptSolver : public cfw::Solver {
         if (spec.name == name && options.is_given(name))
           throw cfw::OptionError(kOwner + ": option " + name + " is given twice, as " + name + " and " + key);
       set(name, value, key);
+      native_.push_back({key, value});
       if (name == "option_file_name") option_file = value;
       if (name == "hessian_approximation") hessian_approximation_given_ = true;
     }
@@ -318,6 +345,16 @@ class IpoptSolver : public cfw::Solver {
     if (status != Ipopt::Solve_Succeeded)
       throw cfw::OptionError(kOwner + ": Ipopt could not initialise (" + meaning(status).name +
                              "); check ipopt.option_file_name and ipopt.output_file (print_level=5 shows why)");
+  }
+
+  // Ipopt's linear solvers keep global state (two overlapping MUMPS solves crash, also when
+  // another plugin runs the second one): solves with the same linear solver never overlap.
+  cfw::SolverCapabilities capabilities() const override {
+    cfw::SolverCapabilities can;
+    std::string linear_solver = "mumps";
+    application_->Options()->GetStringValue("linear_solver", linear_solver, "");
+    can.shared_state = linear_solver;
+    return can;
   }
 
   cfw::SolverSummary solve(const cfw::Problem& problem) override {
@@ -342,8 +379,11 @@ class IpoptSolver : public cfw::Solver {
 
     try {
       summary.initial_objective = summary.objective = problem.objective(problem.start());
-      StatusMeaning outcome = meaning(application_->OptimizeTNLP(owner));
+      errors_->take();
+      const Ipopt::ApplicationReturnStatus status = application_->OptimizeTNLP(owner);
       if (adapter->error()) std::rethrow_exception(adapter->error());
+      if (status == Ipopt::Invalid_Option) throw refused_option(errors_->take());
+      StatusMeaning outcome = meaning(status);
       if (adapter->timed_out())
         outcome = {cfw::SolverStatus::time_limit, outcome.name, "Stopped at the time limit (--time-limit)."};
       summary.status = outcome.status;
@@ -426,6 +466,33 @@ class IpoptSolver : public cfw::Solver {
     if (!accepted) throw invalid("Ipopt refused it");
   }
 
+  // Ipopt accepted an option when it was set but refused it when solving (e.g. linear_solver=ma57
+  // without the HSL library): bad input naming the option, not "did not converge". Ipopt's
+  // message does not name the key, so the options given whose name or value it mentions are
+  // named (all of them when it mentions none).
+  cfw::OptionError refused_option(const std::string& report) const {
+    const auto at = report.find("Exception message: ");
+    std::string reason = at == std::string::npos ? report : report.substr(at + 19);
+    for (char& c : reason)
+      if (c == '\n') c = ' ';
+    while (!reason.empty() && reason.back() == ' ') reason.pop_back();
+    const auto lower = [](std::string text) {
+      for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return text;
+    };
+    std::string named, all;
+    for (const auto& [key, value] : native_) {
+      const std::string option = key + "=" + value;
+      all += (all.empty() ? "" : ", ") + option;
+      if (lower(reason).find(lower(value)) != std::string::npos ||
+          lower(reason).find(lower(key.substr(6))) != std::string::npos)
+        named += (named.empty() ? "" : ", ") + option;
+    }
+    if (named.empty()) named = all.empty() ? "(no ipopt.* option given)" : all;
+    return cfw::OptionError(kOwner + ": Ipopt refused option " + named + " when solving" +
+                            (reason.empty() ? "" : ": " + reason));
+  }
+
   static std::string range(const Ipopt::RegisteredOption& option) {
     const bool integer = option.Type() == Ipopt::OT_Integer;
     std::string text;
@@ -439,6 +506,8 @@ class IpoptSolver : public cfw::Solver {
   }
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> application_;
+  Ipopt::SmartPtr<ErrorJournal> errors_ = new ErrorJournal();
+  std::vector<std::pair<std::string, std::string>> native_;  // the ipopt.* options given, as written
   bool hessian_approximation_given_ = false;
 };
 

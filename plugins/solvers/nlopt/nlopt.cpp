@@ -248,33 +248,30 @@ class NloptSolver : public cfw::Solver {
               "end in NLOPT_FAILURE at tight ftol_rel), mma, ccsaq or cobyla",
               names(local_algorithms())},
              {"ftol_rel", OptionType::real, "1e-12", "stop when the objective changes by less than this, "
-              "relative to its value (0 = off; not applied to cobyla unless given)", {}},
+              "relative to its value (0 = off; not applied to cobyla unless given)", {}, cfw::at_least(0)},
              {"ftol_abs", OptionType::real, "0", "stop when the objective changes by less than this "
-              "(0 = off; not applied to cobyla unless given)", {}},
+              "(0 = off; not applied to cobyla unless given)", {}, cfw::at_least(0)},
              {"xtol_rel", OptionType::real, "1e-10", "stop when every variable changes by less than this, "
-              "relative to its value (0 = off)", {}},
-             {"maxeval", OptionType::integer, "100000", "maximum number of objective evaluations (0 = no limit)", {}},
-             {"maxtime", OptionType::real, "0", "time limit in seconds (0 = none)", {}},
+              "relative to its value (0 = off)", {}, cfw::at_least(0)},
+             {"maxeval", OptionType::integer, "100000", "maximum number of objective evaluations (0 = no limit)", {},
+              cfw::at_least(0, std::numeric_limits<int>::max())},
+             {"maxtime", OptionType::real, "0", "time limit in seconds (0 = none)", {}, cfw::at_least(0)},
              {"constraint_tol", OptionType::real, "1e-8",
               "feasibility tolerance of each constraint row, scaled by max(1, |bound|); mma and ccsaq "
-              "struggle to reach points they count as feasible when it is much smaller", {}}},
+              "struggle to reach points they count as feasible when it is much smaller", {}, cfw::at_least(0)}},
             "nlopt"};
   }
 
   explicit NloptSolver(const cfw::Options& options)
       : algorithm_(find(algorithms(), options.text("algorithm"))),
         local_algorithm_(find(local_algorithms(), options.text("local_algorithm"))),
-        ftol_rel_(non_negative(options, "ftol_rel")),
-        ftol_abs_(non_negative(options, "ftol_abs")),
-        xtol_rel_(non_negative(options, "xtol_rel")),
-        maxtime_(non_negative(options, "maxtime")),
-        constraint_tol_(non_negative(options, "constraint_tol")),
+        ftol_rel_(options.real("ftol_rel")),
+        ftol_abs_(options.real("ftol_abs")),
+        xtol_rel_(options.real("xtol_rel")),
+        maxtime_(options.real("maxtime")),
+        constraint_tol_(options.real("constraint_tol")),
         ftol_given_(options.is_given("ftol_rel") || options.is_given("ftol_abs")) {
-    const long maxeval = options.integer("maxeval");
-    if (maxeval < 0 || maxeval > std::numeric_limits<int>::max())
-      throw cfw::OptionError(kOwner + ": option maxeval=" + std::to_string(maxeval) +
-                             " is invalid: expected 0 (no limit) or a positive int");
-    maxeval_ = static_cast<int>(maxeval);
+    maxeval_ = static_cast<int>(options.integer("maxeval"));  // within int by its declared range
     // Silently ignoring it would leave the user believing they chose the inner optimizer.
     if (options.is_given("local_algorithm") && algorithm_.algorithm != nlopt::AUGLAG)
       throw cfw::OptionError(kOwner + ": option local_algorithm is only used by algorithm=auglag, not " +
@@ -292,6 +289,7 @@ class NloptSolver : public cfw::Solver {
     cfw::SolverCapabilities can;
     can.equalities = algorithm_.equalities;
     can.uses_gradient = algorithm_.algorithm != nlopt::LN_COBYLA;
+    can.reentrant = true;  // an nlopt_opt holds all of a solve's state
     can.hint = std::string("algorithm=") + algorithm_.name + " takes no equality constraints: use slsqp, cobyla or auglag";
     return can;
   }
@@ -383,14 +381,6 @@ class NloptSolver : public cfw::Solver {
   }
 
  private:
-  static double non_negative(const cfw::Options& options, const std::string& name) {
-    const double value = options.real(name);
-    if (value < 0)
-      throw cfw::OptionError(kOwner + ": option " + name + "=" + options.text(name) +
-                             " is invalid: expected a number >= 0");
-    return value;
-  }
-
   // Each finite side of a row becomes an inequality; a row with equal sides one equality.
   void split_rows(const cfw::Problem& problem, RowBlock& inequalities, RowBlock& equalities) const {
     const auto add = [&](bool nonlinear, cfw::Index index, double lower, double upper) {

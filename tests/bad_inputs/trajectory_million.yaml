@@ -1,0 +1,2 @@
+type: cycloidal
+samples: 1000000
