@@ -372,8 +372,10 @@ TEST_CASE("bench: each bad case file or option names file, line and field, with 
     CHECK_FALSE(fs::exists(dir / "fig"));
   }
   SUBCASE("a job that cannot be set up names its case and solver") {
-    refused("cases:\n  - name: a\n    model: sevenpoint\n    model_options: {mass_min_factor: 6}\n    objective: rms\n",
-            "--solvers ipopt", 2, bad + ":2: cases[0] (a), solver ipopt: linear constraint 0 (link1 total mass");
+    refused("cases:\n  - name: a\n    model: sevenpoint\n    model_options: {mass_min_factor: 5, mass_max_factor: 5}\n"
+            "    objective: rms\n",
+            "--solvers nlopt:mma", 2,
+            bad + ":2: cases[0] (a), solver nlopt:mma: solver nlopt cannot take equality constraints");
   }
   fs::remove_all(dir);
 }

@@ -134,7 +134,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
                   "n.csv:2: column 4: value must be finite, got 'inf'");
   }
   SUBCASE("options") {
-    check_refused(kRun + " --model-opt mass_min_factor=6", 2, "linear constraint 0 (link1 total mass (eq. 23b)): lower bound 63.126 is greater than upper bound 52.605");
+    check_refused(kRun + " --model-opt mass_min_factor=6", 2, "model sevenpoint: option mass_max_factor (5) must be >= mass_min_factor (6)");
     check_refused(kRun + " --model-opt nonnegativ=true", 2, "did you mean 'nonnegative'?");
     check_refused(kRun + " --objective-opt force_weight=nan", 2, "option force_weight=nan is invalid");
     check_refused(kRun + " --solver-opt ipopt.tool=1", 2, "ipopt.tool");

@@ -378,7 +378,7 @@ TEST_CASE("counterweight: added masses in [0, budget], the budget as linear cons
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"budget", "1"}}),
                        doctest::Contains("model counterweight: option mounts is required"), OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "1,-2"}}),
-                       doctest::Contains("model counterweight: option budget: value 2 is -2"), OptionError);
+                       doctest::Contains("model counterweight: option budget=1,-2 is invalid: out of range: -2 is not in [0, 1e+06]"), OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "kg"}}),
                        doctest::Contains("model counterweight: option budget=kg is invalid"), OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "1,2,3,4"}})->parametrise(robot),
