@@ -101,8 +101,9 @@ TEST_CASE("rms: weight lists must fit the robot") {
   const Parametrisation p = registry.create_model("sevenpoint", {})->parametrise(robot);
   CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor, p)),
                        "objective rms: force_weight has 2 values; give one, or one per joint (6)", OptionError);
-  const auto negative = registry.create_objective("rms", {{"moment_weight", "-1"}});
-  CHECK_THROWS_WITH_AS(negative->prepare(ReactionModel(regressor, p)), doctest::Contains("must be non-negative"), OptionError);
+  CHECK_THROWS_WITH_AS(registry.create_objective("rms", {{"moment_weight", "-1"}}),
+                       "objective rms: option moment_weight=-1 is invalid: out of range: expected a value in [0, 1e+06]",
+                       OptionError);
 }
 
 TEST_CASE("reactions: insensitive directions change no reaction, and pinning them keeps the objective") {
