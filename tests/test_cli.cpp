@@ -214,7 +214,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
                   "n.csv:2: column 4: value must be finite, got 'inf'");
   }
   SUBCASE("options") {
-    check_refused(kRun + " --model-opt mass_min_factor=6", 2, "linear constraint 0 (link1 total mass (eq. 23b)): lower bound 63.126 is greater than upper bound 52.605");
+    check_refused(kRun + " --model-opt mass_min_factor=6", 2, "model sevenpoint: option mass_max_factor (5) must be >= mass_min_factor (6)");
     check_refused(kRun + " --model-opt nonnegativ=true", 2, "did you mean 'nonnegative'?");
     check_refused(kRun + " --objective-opt force_weight=nan", 2, "option force_weight=nan is invalid");
     check_refused(kRun + " --solver-opt ipopt.tool=1", 2, "ipopt.tool");
@@ -300,4 +300,15 @@ TEST_CASE("cli: a task set is reported task by task, and its RMS is over the dut
     const double a = quintic[j].get<double>(), b = via[j].get<double>();
     CHECK(json["rms"]["moment"][j].get<double>() == doctest::Approx(std::sqrt(0.75 * a * a + 0.25 * b * b)).epsilon(1e-12));
   }
+}
+
+TEST_CASE("cli: a command other than bench, started by an MPI launcher with 2 processes, is refused (it would run twice)") {
+  for (const char* launcher : {"OMPI_COMM_WORLD_SIZE=2", "PMI_SIZE=2"}) {
+    const cfw::test::CommandResult r = cfw::test::run_cli("run --model sevenpoint --objective rms --solver ipopt", launcher);
+    INFO(launcher << "\n" << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("error: cfw run was started by mpirun with 2 processes and would run 2 times: only cfw bench "
+                        "divides its work over MPI ranks; run cfw run without mpirun") != std::string::npos);
+  }
+  CHECK(cfw::test::run_cli("analyze", "OMPI_COMM_WORLD_SIZE=1").exit_code == 0);  // one process runs once
 }

@@ -266,6 +266,7 @@ std::string plugin_text(const PluginEntry& entry) {
     out += fmt::format("  option {} ({}, default {}): {}", printable(option.name), to_string(option.type),
                        option.default_value.empty() ? "\"\"" : printable(option.default_value), printable(option.help));
     if (!option.choices.empty()) out += printable(fmt::format(" [{}]", fmt::join(option.choices, "|")));
+    if (const std::string range = to_string(option.range); !range.empty()) out += "; range " + range;
     out += "\n";
   }
   if (!info.native_option_prefix.empty())

@@ -32,7 +32,8 @@ namespace cfw {
 // joint placements (URDF, modified DH).
 // Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time
 // limit, fault and best-point members, SolverSummary::working_set_rows.
-// Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name).
+// Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name), OptionSpec::range
+// (declared option ranges), SolverCapabilities::reentrant and shared_state.
 inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };
