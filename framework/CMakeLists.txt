@@ -21,8 +21,10 @@ add_library(cfw SHARED
   src/boundary.cpp
   src/problem.cpp
   src/optimization.cpp
+  src/start_point.cpp
   src/direct.cpp
   src/certificate.cpp
+  src/least_squares.cpp
   src/summary.cpp
   src/registry.cpp
   src/conformance.cpp

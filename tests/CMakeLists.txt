@@ -43,7 +43,8 @@ add_dependencies(test_plot cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_so
 add_dependencies(test_optimization cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt
   fixture_bounds_only)
 add_dependencies(test_objective cfw_model_sevenpoint cfw_objective_rms)
-add_dependencies(test_certificate cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+add_dependencies(test_certificate cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt
+  fixture_wrong_certificate)
 
 # Cross-checks of the reactions: against Orocos KDL (a test-only dependency; libcfw never links
 # it) and against closed forms and momentum balance.
@@ -67,12 +68,14 @@ add_dependencies(test_models cfw_cli cfw_model_sevenpoint cfw_model_eightpoint c
 cfw_fixture_plugin(wrong_gradient broken objective)
 cfw_fixture_plugin(wrong_sizes broken model)
 cfw_fixture_plugin(short_x broken solver)
+cfw_fixture_plugin(wrong_certificate wrong_certificate objective)
 add_executable(test_conformance test_conformance.cpp)
 target_link_libraries(test_conformance PRIVATE cfw_test_main)
 add_test(NAME conformance COMMAND test_conformance)
 get_property(cfw_plugin_targets GLOBAL PROPERTY CFW_PLUGIN_TARGETS)
 add_dependencies(test_conformance ${cfw_plugin_targets}
-  fixture_wrong_gradient fixture_wrong_sizes fixture_short_x fixture_bounds_only)
+  fixture_wrong_gradient fixture_wrong_sizes fixture_short_x fixture_bounds_only fixture_wrong_certificate
+  fixture_never_settles)
 
 # cfw bench end to end (the default case set uses these plugins).
 add_executable(test_bench test_bench.cpp)
@@ -116,6 +119,13 @@ add_test(NAME matrix COMMAND test_matrix)
 add_dependencies(test_matrix cfw_model_sevenpoint cfw_model_eightpoint cfw_model_fourpoint cfw_model_cloud
   cfw_model_counterweight cfw_objective_rms cfw_objective_torque cfw_objective_harmonic cfw_objective_max
   cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
+
+# Every solver x objective x nonnegative on the paper's problem: exit 0 only when certified.
+add_executable(test_sweep test_sweep.cpp)
+target_link_libraries(test_sweep PRIVATE cfw_test_main)
+add_test(NAME sweep COMMAND test_sweep)
+add_dependencies(test_sweep cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_objective_harmonic
+  cfw_objective_max cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
 
 # Plugins that misbehave on request (fixtures/faults.hpp), and the kernel's answers to them.
 cfw_fixture_plugin(faulty_model faults model)

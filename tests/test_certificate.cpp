@@ -1,6 +1,8 @@
 #include "support.hpp"
 
 #include <cfw/certificate.hpp>
+#include <cfw/error.hpp>
+#include <cfw/least_squares.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/reactions.hpp>
 #include <cfw/registry.hpp>
@@ -9,6 +11,7 @@
 
 #include <limits>
 #include <numbers>
+#include <random>
 
 using namespace cfw;
 
@@ -270,4 +273,71 @@ TEST_CASE("certificate: on epigraph objectives the bound stays below the certifi
       if (early.optimized_objective > z * (1 + 1e-4)) CHECK_FALSE(early.certificate.certified());
     }
   }
+}
+
+TEST_CASE("certificate: non-negative least squares (Lawson-Hanson) meets its optimality conditions") {
+  SUBCASE("a closed form: the identity clips the negative entries") {
+    const Vector z = nonnegative_least_squares(Matrix::Identity(3, 3), Eigen::Vector3d(1, -2, 3));
+    CHECK((z - Eigen::Vector3d(1, 0, 3)).norm() <= 1e-14);
+  }
+  SUBCASE("random problems: z >= 0, the gradient vanishes on the positive entries and points inwards elsewhere") {
+    std::mt19937 rng(7);
+    std::normal_distribution<double> normal;
+    for (const auto& [rows, cols] : {std::pair<Index, Index>{8, 5}, {5, 12}, {60, 40}}) {
+      const Matrix K = Matrix::NullaryExpr(rows, cols, [&] { return normal(rng); });
+      const Vector h = Vector::NullaryExpr(rows, [&] { return normal(rng); });
+      const Vector z = nonnegative_least_squares(K, h);
+      const Vector w = K.transpose() * (h - K * z);  // minus the gradient of |K z - h|^2 / 2
+      CAPTURE(rows);
+      CAPTURE(cols);
+      CHECK(z.minCoeff() >= 0);
+      for (Index j = 0; j < cols; ++j) CHECK((z[j] > 0 ? std::abs(w[j]) : w[j]) <= 1e-10 * K.norm() * h.norm());
+      CHECK(z.nonZeros() > 0);
+    }
+  }
+}
+
+TEST_CASE("certificate: a negative gap is not certified, and is printed as it is") {
+  Certificate c;
+  c.available = c.terms_given = true;
+  c.objective = 10;
+  c.lower_bound = 10.000001;
+  c.gap = -1e-7;
+  CHECK_FALSE(c.certified());
+  CHECK(c.describe().find("gap -1.0e-07 is negative") != std::string::npos);
+  c.gap = -1e-9;  // round-off at a point feasible to the solvers' tolerance
+  CHECK(c.certified());
+  CHECK(c.describe().find("certified to gap -1.0e-09") != std::string::npos);
+  c.gap = 1e-7;
+  CHECK(c.certified());
+}
+
+TEST_CASE("certificate: the kernel refuses certificate terms that break their contract (fixture wrong_certificate)") {
+  // rms with its certificate weights x1.5: the minorant is 1.5 f at the point, and its bound lies above f.
+  OptimizationRequest request = test::paper_request("sevenpoint", "wrong_certificate", "ipopt");
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), 101);
+  const PluginRegistry registry({std::string(CFW_FIXTURE_DIR) + "/wrong_certificate"});
+  CHECK_THROWS_WITH_AS(optimize(registry, request),
+                       doctest::Contains("cfw_objective_wrong_certificate.so): certificate_terms break their contract"),
+                       PluginError);
+  // The contract check itself: a minorant equal to f but a bound above f at a feasible point.
+  Certificate c;
+  c.available = c.terms_given = true;
+  c.objective = c.minorant = 411.35;
+  c.minorant_tolerance = 1e-8;
+  c.lower_bound = 617.02;
+  c.gap = (c.objective - c.lower_bound) / c.objective;
+  CHECK_THROWS_WITH_AS(check_certificate_contract(c, "objective x"),
+                       doctest::Contains("objective x: certificate_terms break their contract: they bound the optimum "
+                                         "below by 617.02, above the objective 411.35"),
+                       PluginError);
+  c.primal_infeasibility = 1;  // at an infeasible point a bound above f is no contradiction
+  CHECK_NOTHROW(check_certificate_contract(c, "objective x"));
+
+  const test::CommandResult cli = test::run_cli("run --plugin-path '" + std::string(CFW_FIXTURE_DIR) +
+                                                "/wrong_certificate' --objective wrong_certificate");
+  INFO(cli.output);
+  CHECK(cli.exit_code == 3);
+  CHECK(cli.output.find("objective wrong_certificate") != std::string::npos);
+  CHECK(cli.output.find("certified") == std::string::npos);
 }

@@ -159,6 +159,35 @@ class Silent final : public Solver {
   SolverSummary solve(const Problem&) override { return {}; }
 };
 
+// min s subject to |x|^2 - s <= 0: an epigraph whose auxiliary_start is `slack` above the
+// smallest feasible s (0: the contract).
+class LooseEpigraph final : public Objective {
+ public:
+  explicit LooseEpigraph(double slack) : slack_(slack) {}
+  void prepare(const ReactionModel& reactions) override { nx_ = reactions.variable_count(); }
+  Index auxiliary_count() const override { return 1; }
+  Vector auxiliary_lower() const override { return Vector::Zero(1); }
+  Vector auxiliary_upper() const override { return Vector::Constant(1, 1e300); }
+  Vector auxiliary_start(const VectorRef& x) const override { return Vector::Constant(1, x.squaredNorm() + slack_); }
+  double value(const VectorRef& x) const override { return x[nx_]; }
+  Vector gradient(const VectorRef& x) const override { return Vector::Unit(x.size(), nx_); }
+  NonlinearConstraintBounds constraint_bounds() const override {
+    return {Vector::Constant(1, -1e300), Vector::Zero(1)};
+  }
+  Vector constraints(const VectorRef& x) const override {
+    return Vector::Constant(1, x.head(nx_).squaredNorm() - x[nx_]);
+  }
+  Matrix constraint_jacobian(const VectorRef& x) const override {
+    Matrix j(1, x.size());
+    j << 2 * x.head(nx_).transpose(), -1;
+    return j;
+  }
+
+ private:
+  double slack_;
+  Index nx_ = 0;
+};
+
 }  // namespace
 
 TEST_CASE("conformance: every in-tree plugin passes, with its derivatives measured") {
@@ -335,4 +364,35 @@ TEST_CASE("conformance: model start points, history-dependent objectives, sparse
   CHECK(report.findings.size() == 2);
   CHECK(mentions(report.find("solve"), "solve() on the reference problem 'no constraints' threw: fixture solver bounds_only was called"));
   CHECK(mentions(report.find("solve"), "reference problem 'bounds' threw"));
+}
+
+TEST_CASE("conformance: certificate terms, auxiliary starts and working sets are held to their contracts") {
+  // rms with certificate weights x1.5: above f at every point, and not equal at its own.
+  const conformance::Report wrong = conformance::check_plugin(PluginRegistry({fixture("wrong_certificate")}),
+                                                              PluginKind::objective, "wrong_certificate");
+  INFO(wrong.text());
+  const auto certificate = wrong.find("certificate");
+  REQUIRE(certificate.size() == 1);
+  CHECK(certificate[0].plugin == "objective wrong_certificate");
+  CHECK(mentions(certificate, "must be equal at the point they are given for"));
+  CHECK(wrong.findings.size() == 1);  // its value and derivatives are rms's
+
+  // A working set that grows at every call never settles.
+  const conformance::Report settles = conformance::check_plugin(PluginRegistry({fixture("never_settles")}),
+                                                                PluginKind::objective, "never_settles");
+  INFO(settles.text());
+  CHECK(mentions(settles.find("working set"), "still changes the working set after 30 calls at the same point"));
+
+  // An auxiliary start above the smallest feasible value.
+  const Robot robot = default_robot();
+  const auto model = PluginRegistry().create_model("sevenpoint", {});
+  Parametrisation p;
+  REQUIRE(conformance::check_model("model sevenpoint", *model, robot, &p).passed());
+  const Regressor regressor(robot, cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14, 10}), 11));
+  const ReactionModel reactions(regressor, p);
+  LooseEpigraph tight(0), loose(0.5);
+  CHECK(conformance::check_objective("objective tight", tight, reactions, p).find("auxiliary start").empty());
+  const conformance::Report report = conformance::check_objective("objective loose", loose, reactions, p);
+  INFO(report.text());
+  CHECK(mentions(report.find("auxiliary start"), "is not the smallest feasible value: auxiliary 0 lowered"));
 }

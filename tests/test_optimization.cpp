@@ -201,3 +201,69 @@ TEST_CASE("optimization: ipopt takes a sparse constraint Jacobian, and a pattern
   CHECK_THROWS_WITH_AS(PluginRegistry().create_solver("ipopt", {})->solve(bad),
                        doctest::Contains("changed its sparsity pattern: it must not depend on x"), PluginError);
 }
+
+TEST_CASE("optimization: the kernel's status: converged only when certified, stalled without progress") {
+  Certificate certified, open;
+  certified.available = certified.terms_given = true;
+  certified.gap = 1e-9;
+  open = certified;
+  open.gap = 0.4;
+  Certificate none;  // an objective without certificate terms
+  CHECK(judged_status(SolverStatus::acceptable, certified, 10, 5) == SolverStatus::converged);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 5) == SolverStatus::uncertified);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 10) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 11) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::converged, none, 10, 5) == SolverStatus::converged);
+  CHECK(judged_status(SolverStatus::acceptable, none, 10, 10) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::iteration_limit, certified, 10, 5) == SolverStatus::iteration_limit);
+
+  // The issue's reproductions: each solver claims convergence; none is certified.
+  struct Case {
+    const char* objective;
+    const char* algorithm;
+    bool nonnegative;
+  };
+  for (const Case& c : {Case{"max", "slsqp", true}, Case{"harmonic", "ccsaq", true}, Case{"torque", "mma", false}}) {
+    OptimizationRequest request = test::paper_request("sevenpoint", c.objective, "nlopt");
+    request.solver_options = {{"algorithm", c.algorithm}};
+    if (c.nonnegative) request.model_options = {{"nonnegative", "true"}};
+    const OptimizationResult r = optimize(PluginRegistry(), request);
+    INFO(c.objective, " ", c.algorithm, ": ", r.summary.brief(), " | ", r.certificate.describe());
+    CHECK(is_success(r.solver_status));
+    CHECK_FALSE(is_success(r.summary.status));
+    CHECK((r.summary.status == SolverStatus::uncertified || r.summary.status == SolverStatus::stalled));
+    CHECK((r.summary.status == SolverStatus::stalled) == !(r.optimized_objective < r.start.objective));
+    CHECK(r.summary.message.find("cfw: not converged") != std::string::npos);
+  }
+}
+
+TEST_CASE("optimization: the start is the robot as given, or the nearest non-negative design") {
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159265358979, 10}), 101);
+  request.solver_options = {{"max_iter", "0"}};  // the start is what is checked here
+  const OptimizationResult signed_masses = optimize(PluginRegistry(), request);
+  CHECK(signed_masses.start.original_in_design_space);
+  CHECK(signed_masses.start.objective == doctest::Approx(signed_masses.original_objective).epsilon(1e-12));
+  for (double d : signed_masses.start.link_distance) CHECK(d <= 1e-12);
+
+  request.model_options = {{"nonnegative", "true"}};
+  const OptimizationResult nonnegative = optimize(PluginRegistry(), request);
+  const StartPoint& start = nonnegative.start;
+  CHECK_FALSE(start.original_in_design_space);
+  REQUIRE(start.link_distance.size() == 6);
+  for (double d : start.link_distance) CHECK((d > 1e-6 && d < 1));  // every PUMA link needs a negative mass
+  CHECK(start.x.minCoeff() >= 0);
+  // Nearer the original than the bound projection of its signed masses (547.34 at 1001 samples).
+  const auto model = PluginRegistry().create_model("sevenpoint", request.model_options);
+  const Parametrisation p = model->parametrise(request.robot);
+  const Vector projected = p.start.cwiseMax(p.lower).cwiseMin(p.upper);
+  const Vector original = request.robot.inertial_parameters();
+  CHECK((p.map * start.x - original).norm() < (p.map * projected - original).norm());
+  CHECK(start.objective == doctest::Approx(nonnegative.summary.initial_objective).epsilon(1e-12));  // where ipopt began
+  // The total mass of every link is the original's (the model's linear rows, held by the fit).
+  const Vector masses = p.linear.matrix * start.x;
+  for (Index i = 0; i < 6; ++i) CHECK(masses[i] == doctest::Approx(request.robot.links[i].mass).epsilon(1e-9));
+  // The fit depends on the parametrisation and the original alone.
+  const StartPoint again = nearest_design(p, original);
+  CHECK((again.x - start.x).norm() <= 1e-12 * start.x.norm());
+}

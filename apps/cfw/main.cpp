@@ -178,8 +178,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
     std::fputs(result.summary.full().c_str(), stderr);
     const std::string what = result.summary.status == cfw::SolverStatus::time_limit
                                  ? fmt::format("solver {} reached the time limit of {} s", solver, time_limit)
-                                 : fmt::format("solver {} did not converge ({})", solver,
-                                               cfw::to_string(result.summary.status));
+                                 : cfw::report::not_converged_text(request, result);
     std::fputs(fmt::format("error: {}; best point found (objective {:.10g}):\n  {}\nno output written\n", what,
                            result.summary.objective,
                            fmt::join(result.summary.x.data(), result.summary.x.data() + result.summary.x.size(), " "))

@@ -76,7 +76,41 @@ json rms_json(const RmsTable& rms, MomentMode mode) {
   return {{"force", to_json(force_rms(rms, mode))}, {"moment", to_json(moment_rms(rms, mode))}};
 }
 
+// The start line of the report, when the solver could not start from the robot as given.
+std::string start_text(const OptimizationResult& result) {
+  if (result.start.original_in_design_space) return "";
+  return fmt::format("start       the robot as given is not a design of this model (its bounds or limits exclude "
+                     "it): the solver starts\n            from the nearest feasible design, relative inertial-parameter "
+                     "distance per link {:.4g};\n            objective there {:.4f} (the original's {:.4f})\n",
+                     fmt::join(result.start.link_distance, " "), result.start.objective, result.original_objective);
+}
+
+json start_json(const OptimizationResult& result) {
+  return {{"original_in_design_space", result.start.original_in_design_space},
+          {"link_distance", result.start.link_distance},
+          {"objective", result.start.objective}};
+}
+
 }  // namespace
+
+std::string not_converged_text(const OptimizationRequest& request, const OptimizationResult& result) {
+  const SolverSummary& s = result.summary;
+  if (s.status != SolverStatus::uncertified && s.status != SolverStatus::stalled)
+    return fmt::format("solver {} did not converge ({})", request.solver, to_string(s.status));
+  const std::string why = s.status == SolverStatus::stalled
+                              ? fmt::format("its objective {:.9g} is not below the start's {:.9g}", s.objective,
+                                            result.start.objective)
+                              : fmt::format("the certificate does not certify it (gap {:.1e}, tolerance {:.0e})",
+                                            result.certificate.gap, kCertifiedGap);
+  // Ipopt (exact Hessians) is the solver whose points certify for every in-tree objective in
+  // tests/test_sweep.cpp; where even its point is not certified the bound may be the weak side.
+  const std::string hint = request.solver == "ipopt"
+                               ? "a tighter tol does not help here; see README, Certificates, for the known cases "
+                                 "(e.g. max at 1001 samples certifies at 201)"
+                               : "try --solver ipopt, whose optima certify for this objective";
+  return fmt::format("solver {} reported {} ({}) but cfw does not accept it: {} ({}); {}", request.solver,
+                     to_string(result.solver_status), s.backend_status, why, to_string(s.status), hint);
+}
 
 std::string run_text(const OptimizationRequest& request, const OptimizationResult& result) {
   const Robot& robot = request.robot;
@@ -84,12 +118,13 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
   std::string out;
   out += fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
   out += trajectory_line(request.trajectory);
-  out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n\n", request.model,
+  out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n", request.model,
                      result.variable_count,
                      result.pinned_directions > 0
                          ? fmt::format(", {} directions that change no reaction held at the start", result.pinned_directions)
                          : "",
                      request.objective, mode_name(mode), request.solver);
+  out += start_text(result) + "\n";
 
   out += fmt::format("Table 2: RMS reaction force (N) and moment (N m, {}) per joint\n", mode_name(mode));
   out += fmt::format("{:>6} {:>14} {:>14} {:>14} {:>14}\n", "joint", "f original", "f optimized", "n original",
@@ -165,6 +200,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
       {"objective", {{"name", request.objective}, {"options", options_json(request.objective_options)},
                      {"moment", mode_name(mode)}}},
       {"original", {{"objective", result.original_objective}, {"rms", rms_json(result.original_rms, mode)}}},
+      {"start", start_json(result)},
       {"optimized",
        {{"objective", result.optimized_objective}, {"rms", rms_json(result.optimized_rms, mode)}, {"links", links}}},
       {"solver",
@@ -172,6 +208,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
         {"description", s.solver},
         {"options", options_json(request.solver_options)},
         {"status", to_string(s.status)},
+        {"solver_status", to_string(result.solver_status)},
         {"backend_status", s.backend_status},
         {"message", s.message},
         {"iterations", s.iterations},

@@ -13,6 +13,9 @@ namespace cfw::report {
 // Table 2 (original vs optimized RMS per joint, and z), Table 3, solver summary, realizability.
 std::string run_text(const OptimizationRequest& request, const OptimizationResult& result);
 std::string run_json(const OptimizationRequest& request, const OptimizationResult& result);
+// Why a run is not converged (exit 4), in one line; names the status the kernel gave instead of
+// the solver's claim, and a solver or option to try.
+std::string not_converged_text(const OptimizationRequest& request, const OptimizationResult& result);
 
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms);
 std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms);

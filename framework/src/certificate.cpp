@@ -22,6 +22,7 @@
 // the scaling into the norm budgets.
 #include <cfw/certificate.hpp>
 #include <cfw/error.hpp>
+#include <cfw/least_squares.hpp>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/QR>
@@ -36,48 +37,6 @@
 namespace cfw {
 
 namespace {
-
-// Lawson and Hanson's active-set method: min |K z - h| subject to z >= 0.
-Vector nonnegative_least_squares(const Matrix& K, const Vector& h) {
-  const Index n = K.cols();
-  Vector z = Vector::Zero(n);
-  std::vector<bool> passive(static_cast<std::size_t>(n), false);
-  const double tolerance = 1e-13 * std::max(1.0, K.norm()) * std::max(1.0, h.norm());
-  for (Index iteration = 0; iteration < 3 * n + 10; ++iteration) {
-    const Vector w = K.transpose() * (h - K * z);
-    Index entering = -1;
-    double largest = tolerance;
-    for (Index j = 0; j < n; ++j)
-      if (!passive[static_cast<std::size_t>(j)] && w[j] > largest) largest = w[j], entering = j;
-    if (entering < 0) break;
-    passive[static_cast<std::size_t>(entering)] = true;
-    for (Index inner = 0; inner < 3 * n + 10; ++inner) {
-      std::vector<Index> set;
-      for (Index j = 0; j < n; ++j)
-        if (passive[static_cast<std::size_t>(j)]) set.push_back(j);
-      Matrix columns(K.rows(), static_cast<Index>(set.size()));
-      for (std::size_t k = 0; k < set.size(); ++k) columns.col(static_cast<Index>(k)) = K.col(set[k]);
-      const Vector solution = columns.completeOrthogonalDecomposition().solve(h);
-      if (solution.minCoeff() > 0) {
-        z.setZero();
-        for (std::size_t k = 0; k < set.size(); ++k) z[set[k]] = solution[static_cast<Index>(k)];
-        break;
-      }
-      // Step from z towards the solution until a passive entry reaches zero; drop it.
-      double step = 1;
-      for (std::size_t k = 0; k < set.size(); ++k) {
-        const double target = solution[static_cast<Index>(k)], current = z[set[k]];
-        if (target <= 0) step = std::min(step, current / (current - target));
-      }
-      for (std::size_t k = 0; k < set.size(); ++k) {
-        double& entry = z[set[k]];
-        entry += step * (solution[static_cast<Index>(k)] - entry);
-        if (entry <= tolerance) entry = 0, passive[static_cast<std::size_t>(set[k])] = false;
-      }
-    }
-  }
-  return z;
-}
 
 // A block of the minorant that enters the dual point: an active sample of a peak, a norm, or a
 // block of a term at a kink.
@@ -402,9 +361,54 @@ std::string Certificate::describe() const {
   const std::string numbers =
       fmt::format("lower bound {:.9g}; KKT stationarity {:.1e}, complementarity {:.1e}, infeasibility {:.1e}",
                   lower_bound, stationarity, complementarity, primal_infeasibility);
+  if (certified()) return fmt::format("global optimum certified to gap {:.1e} ({})", gap, numbers);
   // A slightly infeasible point can sit below the optimum, and so below the bound: gap < 0.
-  return certified() ? fmt::format("global optimum certified to gap {:.1e} ({})", std::max(gap, 0.0), numbers)
-                     : fmt::format("not certified: gap {:.1e} exceeds {:.0e} ({})", gap, kCertifiedGap, numbers);
+  if (gap < 0) return fmt::format("not certified: gap {:.1e} is negative: the point lies outside the feasible set ({})", gap, numbers);
+  return fmt::format("not certified: gap {:.1e} exceeds {:.0e} ({})", gap, kCertifiedGap, numbers);
+}
+
+double minorant_value(const std::vector<NormTerm>& terms, const VectorRef& model_x) {
+  Vector y(model_x.size() + 1);
+  y << model_x, 1.0;
+  double value = 0;
+  for (const NormTerm& term : terms) {
+    double peak = 0;
+    for (const Matrix& block : term.blocks) peak = std::max(peak, (block * y).norm());
+    value += term.weight * peak;
+  }
+  return value;
+}
+
+double contract_tolerance(const std::vector<NormTerm>& terms, const VectorRef& model_x, double objective) {
+  Vector y(model_x.size() + 1);
+  y << model_x, 1.0;
+  double tolerance = kContractTolerance * std::max(1.0, std::abs(objective));
+  for (const NormTerm& term : terms) {
+    double peak = 0, scale = 0;
+    for (const Matrix& block : term.blocks) {
+      peak = std::max(peak, (block * y).norm());
+      scale = std::max(scale, block.squaredNorm() * y.squaredNorm());
+    }
+    const double square_error = 1e-12 * scale;
+    tolerance += term.weight * square_error / (peak + std::sqrt(square_error));
+  }
+  return tolerance;
+}
+
+void check_certificate_contract(const Certificate& c, const std::string& objective_plugin) {
+  if (!c.terms_given) return;
+  if (!(std::abs(c.minorant - c.objective) <= c.minorant_tolerance))
+    throw PluginError(fmt::format(
+        "{}: certificate_terms break their contract: at the returned point they sum to {:.12g}, the objective is "
+        "{:.12g} (they must be equal there within round-off, {:.2g}, and below it everywhere); no certificate can "
+        "be trusted",
+        objective_plugin, c.minorant, c.objective, c.minorant_tolerance));
+  if (c.available && c.primal_infeasibility <= Problem::kFeasible &&
+      !(c.lower_bound <= c.objective + kCertifiedGap * std::max(1.0, std::abs(c.objective))))
+    throw PluginError(fmt::format(
+        "{}: certificate_terms break their contract: they bound the optimum below by {:.12g}, above the objective "
+        "{:.12g} of a feasible point; the terms are not a minorant of the objective",
+        objective_plugin, c.lower_bound, c.objective));
 }
 
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x) {
@@ -412,17 +416,20 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
   const Index m = problem.model_variable_count();
   c.primal_infeasibility = problem.constraint_violation(x);
   const std::vector<NormTerm> terms = objective.certificate_terms(x);
+  // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
+  c.objective = problem.objective(x);
   if (terms.empty()) {
     c.reason = "the objective gives no convex form to bound it with";
     return c;
   }
+  c.terms_given = true;
   for (std::size_t k = 0; k < terms.size(); ++k)
     for (const Matrix& map : terms[k].blocks)
       if (map.cols() != m + 1) throw Error(fmt::format("certificate term {} has a block of {} columns, expected {}", k, map.cols(), m + 1));
   Vector y(m + 1);
   y << x.head(m), 1.0;
-  // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
-  c.objective = problem.objective(x);
+  c.minorant = minorant_value(terms, x.head(m));
+  c.minorant_tolerance = contract_tolerance(terms, x.head(m), c.objective);
 
   // Active bounds and linear rows, as c^T x <= beta.
   std::vector<ActiveConstraint> active;

@@ -1,7 +1,9 @@
 // Conformance checks for plugins (cfw/conformance.hpp).
+#include <cfw/certificate.hpp>
 #include <cfw/conformance.hpp>
 #include <cfw/dynamics.hpp>
 #include <cfw/error.hpp>
+#include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
 
 #include <fmt/format.h>
@@ -550,6 +552,110 @@ Report check_derivatives(const std::string& plugin, const Objective& objective, 
   return report;
 }
 
+// The model part of x with the objective's auxiliary start there: the design the kernel evaluates.
+Vector tight(const Objective& objective, const Vector& x, Index nx) {
+  Vector y(x.size());
+  y << x.head(nx), objective.auxiliary_start(x.head(nx));
+  return y;
+}
+
+// Objective::certificate_terms: a minorant of f (checked at every point) that equals f at the
+// point it is given for (each point in turn).
+Report check_certificate_terms(const std::string& plugin, const Objective& objective, const std::vector<Vector>& points,
+                               Index nx) {
+  Report report;
+  guarded(report, plugin, "certificate", "certificate_terms() or value()", [&] {
+    std::vector<Vector> designs;
+    std::vector<double> values;
+    for (const Vector& x : points) {
+      designs.push_back(tight(objective, x, nx));
+      values.push_back(objective.value(designs.back()));
+    }
+    for (std::size_t at = 0; at < designs.size(); ++at) {
+      const std::vector<NormTerm> terms = objective.certificate_terms(designs[at]);
+      if (terms.empty()) return;  // no certificate offered
+      for (const NormTerm& term : terms)
+        for (const Matrix& block : term.blocks)
+          if (block.cols() != nx + 1)
+            return report.add(plugin, "certificate",
+                              fmt::format("a certificate term has a block of {} columns, expected {}", block.cols(), nx + 1));
+      for (std::size_t k = 0; k < designs.size(); ++k) {
+        const double minorant = minorant_value(terms, designs[k].head(nx));
+        const double tolerance = contract_tolerance(terms, designs[k].head(nx), values[k]);
+        if (k == at && !(std::abs(minorant - values[k]) <= tolerance))
+          return report.add(plugin, "certificate",
+                            fmt::format("certificate_terms at point {} sum to {:.12g} there, but the objective is {:.12g}: "
+                                        "they must be equal at the point they are given for",
+                                        at, minorant, values[k]));
+        if (!(minorant <= values[k] + tolerance))
+          return report.add(plugin, "certificate",
+                            fmt::format("certificate_terms given at point {} sum to {:.12g} at point {}, above the "
+                                        "objective {:.12g} there: they are no minorant",
+                                        at, minorant, k, values[k]));
+      }
+    }
+  });
+  return report;
+}
+
+// Objective::auxiliary_start gives the smallest feasible auxiliaries: feasible, and lowering any
+// one of them a little breaks its lower bound or a constraint row.
+Report check_auxiliary_start(const std::string& plugin, const Objective& objective, const std::vector<Vector>& points,
+                             Index nx) {
+  Report report;
+  const Index na = objective.auxiliary_count();
+  if (na == 0) return report;
+  guarded(report, plugin, "auxiliary start", "auxiliary_start() or constraints()", [&] {
+    const Vector lower = objective.auxiliary_lower();
+    const NonlinearConstraintBounds bounds = objective.constraint_bounds();
+    // The largest violation of the auxiliary lower bounds and the constraint rows at x.
+    const auto violation = [&](const Vector& x) {
+      double worst = (lower - x.tail(na)).cwiseMax(0.0).maxCoeff();
+      if (bounds.count() > 0) {
+        const Vector c = objective.constraints(x);
+        worst = std::max({worst, (bounds.lower - c).cwiseMax(0.0).maxCoeff(), (c - bounds.upper).cwiseMax(0.0).maxCoeff()});
+      }
+      return worst;
+    };
+    for (std::size_t at = 0; at < points.size(); ++at) {
+      const Vector x = tight(objective, points[at], nx);
+      const double scale = std::max(1.0, x.tail(na).cwiseAbs().maxCoeff());
+      if (!(violation(x) <= 1e-9 * scale))
+        return report.add(plugin, "auxiliary start",
+                          fmt::format("auxiliary_start at point {} is infeasible (violation {:.3g})", at, violation(x)));
+      for (Index k = 0; k < na; ++k) {
+        Vector lowered = x;
+        const double step = 1e-6 * std::max(1.0, std::abs(x[nx + k]));
+        lowered[nx + k] -= step;
+        if (!(violation(lowered) > 1e-3 * step))
+          return report.add(plugin, "auxiliary start",
+                            fmt::format("auxiliary_start at point {} is not the smallest feasible value: auxiliary {} "
+                                        "lowered from {:.12g} by {:.3g} stays feasible",
+                                        at, k, x[nx + k], step));
+      }
+    }
+  });
+  return report;
+}
+
+// Objective::update_working_set settles: at a fixed design, repeated calls stop changing the
+// working set within the kernel's round limit.
+Report check_working_set(const std::string& plugin, Objective& objective, const std::vector<Vector>& points, Index nx) {
+  Report report;
+  guarded(report, plugin, "working set", "update_working_set()", [&] {
+    for (std::size_t at = 0; at < points.size(); ++at) {
+      std::size_t rounds = 0;
+      while (objective.update_working_set(tight(objective, points[at], nx)))
+        if (++rounds == kMaxScreeningRounds)
+          return report.add(plugin, "working set",
+                            fmt::format("update_working_set at point {} still changes the working set after {} calls at "
+                                        "the same point: it must settle",
+                                        at, rounds));
+    }
+  });
+  return report;
+}
+
 Report check_objective(const std::string& plugin, Objective& objective, const ReactionModel& reactions,
                        const Parametrisation& p, const Settings& settings) {
   Report report;
@@ -635,6 +741,9 @@ Report check_objective(const std::string& plugin, Objective& objective, const Re
                                first, again));
     });
   report.append(check_derivatives(plugin, objective, points, ds));
+  report.append(check_certificate_terms(plugin, objective, points, nx));
+  report.append(check_auxiliary_start(plugin, objective, points, nx));
+  report.append(check_working_set(plugin, objective, points, nx));  // last: it may change the constraint rows
   return report;
 }
 

@@ -6,6 +6,7 @@
 #include <cfw/problem.hpp>
 #include <cfw/reactions.hpp>
 
+#include <Eigen/QR>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -49,9 +50,6 @@ void check_capabilities(const Problem& problem, const SolverCapabilities& can, c
   if (equalities > 0 && !can.equalities) refuse(equalities, "equality constraints");
 }
 
-// A screened solve whose working set still grows after this many rounds is reported as not
-// converged (iteration_limit).
-constexpr std::size_t kMaxScreeningRounds = 30;
 
 void add_counts(EvaluationCounts& to, const EvaluationCounts& from) {
   to.objective += from.objective;
@@ -61,7 +59,28 @@ void add_counts(EvaluationCounts& to, const EvaluationCounts& from) {
   to.jacobian += from.jacobian;
 }
 
+// Progress means an objective below the start's by more than round-off.
+bool below(double objective, double start_objective) {
+  return objective < start_objective - 1e-12 * std::max(1.0, std::abs(start_objective));
+}
+
+// What the kernel adds to the solver's message when it overrules it.
+std::string overruled(SolverStatus status, const Certificate& certificate, double start_objective, double objective) {
+  if (status == SolverStatus::stalled)
+    return fmt::format(" cfw: not converged: the objective {:.9g} is not below the start's {:.9g} (no progress).",
+                       objective, start_objective);
+  return fmt::format(" cfw: not converged: the certificate does not certify this point ({}).", certificate.describe());
+}
+
 }  // namespace
+
+SolverStatus judged_status(SolverStatus claimed, const Certificate& certificate, double start_objective,
+                           double objective) {
+  if (!is_success(claimed)) return claimed;
+  if (certificate.certified()) return SolverStatus::converged;
+  if (!below(objective, start_objective)) return SolverStatus::stalled;
+  return certificate.terms_given ? SolverStatus::uncertified : claimed;
+}
 
 bool OptimizationResult::all_realizable() const {
   for (const auto& link : links)
@@ -120,6 +139,11 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const std::optional<Reduction> reduction =
       pin_insensitive_directions(model_parametrisation, ReactionModel(regressor, model_parametrisation));
   const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
+  result.start = nearest_design(model_parametrisation, robot.inertial_parameters());
+  // In reduced variables the start is a step from the reduction's origin (the model's start).
+  const Vector solver_start =
+      reduction ? Vector(reduction->basis.completeOrthogonalDecomposition().solve(result.start.x - reduction->origin))
+                : result.start.x;
   const ReactionModel reactions(regressor, parametrisation);
   // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead.
   const std::shared_ptr<Objective> evaluated =
@@ -128,11 +152,11 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // A screening objective chooses its first working set at the start point, before the Problem
   // (which takes the Jacobian's pattern of the working set) exists.
   const bool screened = call_plugin(objective_plugin, "update_working_set", [&] {
-    return evaluated->update_working_set(Problem::start_point(parametrisation, *evaluated, parametrisation.start));
+    return evaluated->update_working_set(Problem::start_point(parametrisation, *evaluated, solver_start));
   });
   const ObservedObjective observed(*evaluated, request.on_evaluation);
   std::optional<Problem> problem;
-  problem.emplace(parametrisation, observed, objective_plugin);
+  problem.emplace(parametrisation, observed, objective_plugin, solver_start);
   result.setup_seconds = seconds_since(setup_start);
   result.variable_count = model_parametrisation.variable_count() + problem->variable_count() - problem->model_variable_count();
 
@@ -142,6 +166,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // not projected onto the bounds as problem.start() is for the solvers.
   const Vector original_x = problem->with_auxiliary_start(parametrisation.start);
   const double original = problem->objective(original_x);
+  result.start.objective = problem->objective(problem->start());
   // Solvers that keep to the time limit stop by themselves and report; a little later (10 % of
   // the limit, at most 0.5 s) cfw stops the others.
   const auto seconds = [](double s) {
@@ -223,6 +248,13 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.optimized_objective = problem->objective(x);
   result.summary.objective = result.optimized_objective;
   result.certificate = call_plugin(objective_plugin, "certificate_terms", [&] { return certify(*problem, *evaluated, x); });
+  check_certificate_contract(result.certificate, objective_plugin);
+  result.solver_status = result.summary.status;
+  result.summary.status = judged_status(result.solver_status, result.certificate, result.start.objective,
+                                        result.optimized_objective);
+  if (result.summary.status != result.solver_status)
+    result.summary.message +=
+        overruled(result.summary.status, result.certificate, result.start.objective, result.optimized_objective);
 
   // Report the design in the model's own variables (undoing any pinning of flat directions).
   const Index reduced_count = problem->model_variable_count();

@@ -14,6 +14,8 @@ std::string to_string(SolverStatus status) {
     case SolverStatus::infeasible: return "infeasible";
     case SolverStatus::numerical_failure: return "numerical_failure";
     case SolverStatus::failed: return "failed";
+    case SolverStatus::uncertified: return "uncertified";
+    case SolverStatus::stalled: return "stalled";
   }
   return "unknown";
 }

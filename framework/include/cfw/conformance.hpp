@@ -23,7 +23,9 @@
 //  - objectives: auxiliary and constraint sizes, finite values, repeatable evaluations, and the
 //    gradient, Hessian (symmetric), constraint Jacobian and constraint Hessian against central
 //    finite differences at the start point and at random points around it; a sparse constraint
-//    Jacobian equal to the dense one (1e-10) with the same pattern at every point;
+//    Jacobian equal to the dense one (1e-10) with the same pattern at every point; at the same
+//    points, certificate_terms equal to f at the point they are given for and below f at the
+//    others, auxiliary_start feasible and minimal, update_working_set settling at a fixed point;
 //  - solvers: on reference problems of known solution built from what the solver declares it can
 //    take (bounds, linear inequalities, equalities, nonlinear inequalities), no exception, a
 //    point of the problem's size, success, feasibility, and the known solution.
@@ -47,7 +49,8 @@ namespace cfw::conformance {
 struct Finding {
   std::string plugin;   // e.g. "objective rms"
   std::string check;    // "info", "descriptor", "options", "create", "dimensions", "values",
-                        // "gradient", "hessian", "constraint jacobian", "constraint hessian", "solve"
+                        // "gradient", "hessian", "constraint jacobian", "constraint hessian",
+                        // "certificate", "auxiliary start", "working set", "solve"
   std::string message;  // what failed, with the numbers
 };
 

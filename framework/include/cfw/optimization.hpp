@@ -49,10 +49,42 @@ struct LinkDesign {
   Realizability realizability;
 };
 
+// A screened solve whose working set still grows after this many rounds is reported as not
+// converged (iteration_limit); conformance checks hold objectives to it.
+inline constexpr std::size_t kMaxScreeningRounds = 30;
+
+// Where the solve starts, and how that relates to the robot as given (README "Start point").
+// The model's start (equimomental to the original) when it is a feasible design; otherwise the
+// feasible design whose inertial parameters are nearest to the original's: non-negative least
+// squares on the per-link scaled parameters (mass / m, first moment / (m L), inertia / (m L^2),
+// L^2 = tr(I_O) / 2m: the link's own scale), with the model's linear rows held at the original's
+// values clamped into their limits. Free variables are split in two; upper bounds are applied
+// after the fit.
+struct StartPoint {
+  Vector x;                               // model variables
+  bool original_in_design_space = true;   // the model's start satisfies its bounds and linear rows
+  // Per link: |D (phi_start - phi_original)| / |D phi_original|, D the scaling above.
+  std::vector<double> link_distance;
+  double objective = 0;                   // the objective there (optimize fills it)
+};
+// Relative parameter distance below which a fitted start counts as the original itself.
+inline constexpr double kSameDesign = 1e-9;
+StartPoint nearest_design(const Parametrisation& parametrisation, const Vector& original_parameters);
+
+// The kernel's final status of a solve whose solver reported `summary.status` (README "Exit
+// codes"): a claimed success is `converged` only when the certificate, where the objective
+// offers one, certifies the point; otherwise `stalled` when the objective is not below the start
+// objective, else `uncertified`. Without certificate terms the solver's claim stands unless the
+// point is no better than the start (`stalled`). Other statuses pass unchanged.
+SolverStatus judged_status(SolverStatus claimed, const Certificate& certificate, double start_objective,
+                           double objective);
+
 struct OptimizationResult {
   MomentMode moment_mode = MomentMode::full;  // the objective's moment option, for the RMS tables
   Robot optimized_robot;
   double original_objective = 0;   // at the model's start point, equimomental to the original
+  StartPoint start;                // where the solver started (objective: start.objective)
+  SolverStatus solver_status = SolverStatus::failed;  // what the solver claimed; summary.status is the kernel's
   double optimized_objective = 0;  // at the solver's best point
   RmsTable original_rms, optimized_rms;               // direct Newton-Euler on each robot
   ReactionHistory original_history, optimized_history;

@@ -17,10 +17,14 @@ enum class SolverStatus {
   time_limit,
   infeasible,
   numerical_failure,     // round-off, NaN, restoration failure ...
-  failed                 // any other back-end failure
+  failed,                // any other back-end failure
+  // Set by the kernel, never by a solver, when it does not accept a solver's claimed success
+  // (cfw/optimization.hpp, judged_status):
+  uncertified,           // the objective offers a certificate and it does not certify the point
+  stalled                // the point is no better than the start
 };
 std::string to_string(SolverStatus status);
-bool is_success(SolverStatus status);  // converged or acceptable
+bool is_success(SolverStatus status);  // converged or acceptable (exit 0)
 
 struct IterationRecord {
   long iteration = 0;
