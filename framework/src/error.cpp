@@ -32,43 +32,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// The length of the valid UTF-8 sequence starting at text[i] (0 when there is none).
-std::size_t utf8_length(const std::string& text, std::size_t i) {
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  const unsigned char lead = byte(i);
-  const std::size_t length = lead >= 0xF0 && lead <= 0xF4 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 && lead < 0xE0 ? 2 : 0;
-  if (length == 0 || i + length > text.size()) return 0;
-  for (std::size_t k = 1; k < length; ++k)
-    if ((byte(i + k) & 0xC0) != 0x80) return 0;
-  const unsigned char second = byte(i + 1);
-  if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0) || (lead == 0xF0 && second < 0x90) ||
-      (lead == 0xF4 && second >= 0x90))
-    return 0;  // overlong, a surrogate, or past U+10FFFF
-  return length;
-}
-
 }  // namespace
-
-std::string printable(const std::string& text) {
-  static constexpr char digits[] = "0123456789abcdef";
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size();) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7F) {
-      if (c == '\\') out += '\\';
-      out += static_cast<char>(c);
-      ++i;
-    } else if (const std::size_t length = c >= 0x80 ? utf8_length(text, i) : 0; length > 0) {
-      out.append(text, i, length);
-      i += length;
-    } else {
-      out += {'\\', 'x', digits[c >> 4], digits[c & 15]};
-      ++i;
-    }
-  }
-  return out;
-}
 
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
@@ -111,6 +75,7 @@ std::string printable(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7F) {
+      if (c == '\\') out += '\\';
       out += static_cast<char>(c);
       ++i;
     } else if (c == '\n' || c == '\t' || c == '\r') {

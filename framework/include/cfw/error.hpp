@@ -45,17 +45,13 @@ class TimeLimitReached : public Error {
   ~TimeLimitReached() override;
 };
 
-// Text from an input file as it may appear in a message: control characters and bytes that are
-// not valid UTF-8 become \xNN (and a backslash \\), so that garbage or a crafted file cannot
-// corrupt the terminal or fake lines of output. Valid UTF-8 text is kept as it is.
-std::string printable(const std::string& text);
-
 // Suggests the closest of `candidates` to `word` ("" when none is close), for "did you mean".
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 
-// `text` safe to print on a terminal: control characters (C0, DEL, C1) and bytes that are not
-// UTF-8 become \n, \t, \r or \xNN, so that text from a plugin or a file cannot move the cursor,
-// colour the output or fake an "error:" line. Valid UTF-8 other than controls is kept.
+// `text` (from a plugin or an input file) safe to print on a terminal: control characters (C0,
+// DEL, C1) and bytes that are not UTF-8 become \n, \t, \r or \xNN, and a backslash \\, so that
+// garbage or a crafted name cannot move the cursor, colour the output or fake an "error:" line,
+// and the escaped text reads back unambiguously. Valid UTF-8 other than controls is kept.
 std::string printable(std::string_view text);
 
 }  // namespace cfw
