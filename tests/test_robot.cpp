@@ -99,7 +99,7 @@ TEST_CASE("robot: YAML nested beyond the parser's limit says so, not \"bad file\
 TEST_CASE("robot: bytes from a file are escaped in messages") {
   CHECK(printable("plain ascii, and UTF-8: \u00e9\u4e2d") == "plain ascii, and UTF-8: \u00e9\u4e2d");
   CHECK(printable("\x1b[2J\nfake\x7f\xff\xc3") == "\\x1b[2J\\nfake\\x7f\\xff\\xc3");
-  CHECK(printable("back\\slash") == "back\\\\slash");
+  CHECK(printable(printable("\x1b[2J")) == printable("\x1b[2J"));  // escaping twice changes nothing
   CHECK(printable("\xed\xa0\x80 \xc0\xaf") == "\\xed\\xa0\\x80 \\xc0\\xaf");  // a surrogate, an overlong '/'
   CHECK_THROWS_WITH_AS(parse_robot(replaced(kOneLink, "alpha: 90", "\x1b[31mred: 90"), "one.yaml"),
                        doctest::Contains("one.yaml:9: links[0].\\x1b[31mred: unknown field"), InputError);

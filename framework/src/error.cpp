@@ -75,7 +75,6 @@ std::string printable(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7F) {
-      if (c == '\\') out += '\\';
       out += static_cast<char>(c);
       ++i;
     } else if (c == '\n' || c == '\t' || c == '\r') {

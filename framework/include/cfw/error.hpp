@@ -49,9 +49,9 @@ class TimeLimitReached : public Error {
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 
 // `text` (from a plugin or an input file) safe to print on a terminal: control characters (C0,
-// DEL, C1) and bytes that are not UTF-8 become \n, \t, \r or \xNN, and a backslash \\, so that
-// garbage or a crafted name cannot move the cursor, colour the output or fake an "error:" line,
-// and the escaped text reads back unambiguously. Valid UTF-8 other than controls is kept.
+// DEL, C1) and bytes that are not UTF-8 become \n, \t, \r or \xNN, so that garbage or a
+// crafted name cannot move the cursor, colour the output or fake an "error:" line. Printable text
+// is kept as it is (so escaping twice changes nothing), valid UTF-8 other than controls too.
 std::string printable(std::string_view text);
 
 }  // namespace cfw
