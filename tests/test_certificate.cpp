@@ -335,7 +335,7 @@ TEST_CASE("certificate: the kernel refuses certificate terms that break their co
   CHECK_NOTHROW(check_certificate_contract(c, "objective x"));
 
   const test::CommandResult cli = test::run_cli("run --plugin-path '" + std::string(CFW_FIXTURE_DIR) +
-                                                "/wrong_certificate' --objective wrong_certificate");
+                                                "/wrong_certificate' --model sevenpoint --objective wrong_certificate --solver ipopt");
   INFO(cli.output);
   CHECK(cli.exit_code == 3);
   CHECK(cli.output.find("objective wrong_certificate") != std::string::npos);

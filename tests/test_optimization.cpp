@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include <numbers>
+
 using namespace cfw;
 
 namespace {
@@ -217,16 +219,19 @@ TEST_CASE("optimization: the kernel's status: converged only when certified, sta
   CHECK(judged_status(SolverStatus::acceptable, none, 10, 10) == SolverStatus::stalled);
   CHECK(judged_status(SolverStatus::iteration_limit, certified, 10, 5) == SolverStatus::iteration_limit);
 
-  // The issue's reproductions: each solver claims convergence; none is certified.
+  // Each solver claims convergence; none is certified. max/slsqp is the issue's reproduction
+  // (it stops at its start); the issue's other two (harmonic/ccsaq, torque/mma) take 20 to 200 s,
+  // so rms/mma at 101 samples stands in for them (uncertified, gap 2e-3).
   struct Case {
     const char* objective;
     const char* algorithm;
-    bool nonnegative;
+    Index samples;
   };
-  for (const Case& c : {Case{"max", "slsqp", true}, Case{"harmonic", "ccsaq", true}, Case{"torque", "mma", false}}) {
+  for (const Case& c : {Case{"max", "slsqp", 1001}, Case{"rms", "mma", 101}}) {
     OptimizationRequest request = test::paper_request("sevenpoint", c.objective, "nlopt");
+    request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), c.samples);
     request.solver_options = {{"algorithm", c.algorithm}};
-    if (c.nonnegative) request.model_options = {{"nonnegative", "true"}};
+    request.model_options = {{"nonnegative", "true"}};
     const OptimizationResult r = optimize(PluginRegistry(), request);
     INFO(c.objective, " ", c.algorithm, ": ", r.summary.brief(), " | ", r.certificate.describe());
     CHECK(is_success(r.solver_status));
@@ -239,7 +244,7 @@ TEST_CASE("optimization: the kernel's status: converged only when certified, sta
 
 TEST_CASE("optimization: the start is the robot as given, or the nearest non-negative design") {
   OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
-  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159265358979, 10}), 101);
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), 101);
   request.solver_options = {{"max_iter", "0"}};  // the start is what is checked here
   const OptimizationResult signed_masses = optimize(PluginRegistry(), request);
   CHECK(signed_masses.start.original_in_design_space);

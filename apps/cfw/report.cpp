@@ -102,12 +102,12 @@ std::string not_converged_text(const OptimizationRequest& request, const Optimiz
                                             result.start.objective)
                               : fmt::format("the certificate does not certify it (gap {:.1e}, tolerance {:.0e})",
                                             result.certificate.gap, kCertifiedGap);
-  // Ipopt (exact Hessians) is the solver whose points certify for every in-tree objective in
-  // tests/test_sweep.cpp; where even its point is not certified the bound may be the weak side.
+  // Ipopt (exact Hessians) certifies most often in tests/test_sweep.cpp; where even its point
+  // is not certified the bound may be the weak side.
   const std::string hint = request.solver == "ipopt"
                                ? "a tighter tol does not help here; see README, Certificates, for the known cases "
                                  "(e.g. max at 1001 samples certifies at 201)"
-                               : "try --solver ipopt, whose optima certify for this objective";
+                               : "try --solver ipopt, whose optima certify most often";
   return fmt::format("solver {} reported {} ({}) but cfw does not accept it: {} ({}); {}", request.solver,
                      to_string(result.solver_status), s.backend_status, why, to_string(s.status), hint);
 }
