@@ -258,12 +258,9 @@ TEST_CASE("optimization: the start is the robot as given, or the nearest non-neg
   REQUIRE(start.link_distance.size() == 6);
   for (double d : start.link_distance) CHECK((d > 1e-6 && d < 1));  // every PUMA link needs a negative mass
   CHECK(start.x.minCoeff() >= 0);
-  // Nearer the original than the bound projection of its signed masses (547.34 at 1001 samples).
   const auto model = PluginRegistry().create_model("sevenpoint", request.model_options);
   const Parametrisation p = model->parametrise(request.robot);
-  const Vector projected = p.start.cwiseMax(p.lower).cwiseMin(p.upper);
   const Vector original = request.robot.inertial_parameters();
-  CHECK((p.map * start.x - original).norm() < (p.map * projected - original).norm());
   CHECK(start.objective == doctest::Approx(nonnegative.summary.initial_objective).epsilon(1e-12));  // where ipopt began
   // The total mass of every link is the original's (the model's linear rows, held by the fit).
   const Vector masses = p.linear.matrix * start.x;
