@@ -4,7 +4,10 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <fmt/format.h>
+
 #include <fstream>
+#include <numbers>
 
 using namespace cfw;
 namespace fs = std::filesystem;
@@ -110,7 +113,7 @@ TEST_CASE("cli: each bad input gets a clear error, a documented exit code and no
   SUBCASE("plugins") {
     check_refused("run --model sevenpoint --objective rms --solver snopt", 3, "unknown solver 'snopt'; available: ipopt, nlopt");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/wrong_api", 3,
-                  "cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3");
+                  "cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/no_descriptor", 3,
                   "cfw_model_no_descriptor.so: not a cfw plugin");
     check_refused(kRun + " --plugin-path " + CFW_FIXTURE_DIR + "/duplicate", 3, "duplicate model plugin 'twin'");
@@ -170,4 +173,82 @@ TEST_CASE("cli: a task set is reported task by task, and its RMS is over the dut
     const double a = quintic[j].get<double>(), b = via[j].get<double>();
     CHECK(json["rms"]["moment"][j].get<double>() == doctest::Approx(std::sqrt(0.75 * a * a + 0.25 * b * b)).epsilon(1e-12));
   }
+}
+
+TEST_CASE("cli: a URDF tree with --tip: the joint table, the locked joints and the limit warnings in text and JSON") {
+  const fs::path dir = test::fresh_directory("cli_tree");
+  const std::string bravo = quoted(fs::path(test::source_path("tests/data/example-robot-data/bravo7_gripper.urdf")));
+  const test::CommandResult r = test::run_cli("analyze --robot " + bravo + " --tip link7 --lock bravo_finger1_joint=0.5 --output " +
+                                              quoted(dir / "analysis.json"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("     2  joint2               link3                revolute    0 1 0                         0        "
+                      "3.5        0.5  -") != std::string::npos);
+  CHECK(r.output.find("link7                continuous  0 0 1                         -          -          -  "
+                      "force_torque_sensor, bravo_finger_jaws_base_link, bravo_finger1_link, bravo_finger2_link, "
+                      "grasping_poing") != std::string::npos);
+  CHECK(r.output.find("locked  bravo_finger1_joint = 0.5 (--lock)") != std::string::npos);
+  CHECK(r.output.find("locked  bravo_finger2_joint = 0 (default: 0 clamped into its limits)") != std::string::npos);
+  // The default motion (0 -> pi in 10 s) peaks at 0.628 rad/s; joints 2, 3 and 5 allow 0.5.
+  const std::string warning = "warning: trajectory <built-in eq. (28): 0 -> 180 deg, T = 10 s, 1001 samples>: joint 2 "
+                              "('joint2') exceeds its velocity limit 0.5 rad/s: 0.500411 at sample 352 (t = 3.51 s)";
+  CHECK(r.output.find(warning) != std::string::npos);
+  const auto json = test::read_json(dir / "analysis.json");
+  const auto& table = json["robot"]["joint_table"];
+  REQUIRE(table.size() == 6);
+  CHECK(table[1]["name"] == "joint2");
+  CHECK(table[1]["type"] == "revolute");
+  CHECK(table[1]["axis"] == nlohmann::json::array({0.0, 1.0, 0.0}));
+  CHECK(table[1]["upper"] == 3.5);
+  CHECK(table[1]["velocity"] == 0.5);
+  CHECK(table[0]["lower"].is_null());
+  CHECK(table[5]["merged_links"].size() == 5);
+  REQUIRE(json["robot"]["locked_joints"].size() == 2);
+  CHECK(json["robot"]["locked_joints"][0]["value"] == 0.5);
+  REQUIRE(json["warnings"].size() == 3);
+  CHECK(json["warnings"][0] == warning.substr(9));
+
+  SUBCASE("--strict-limits makes the warning an error, and nothing is written") {
+    check_refused("analyze --robot " + bravo + " --tip link7 --strict-limits", 2,
+                  "error: trajectory <built-in eq. (28): 0 -> 180 deg, T = 10 s, 1001 samples> (--strict-limits): joint 2 "
+                  "('joint2') exceeds its velocity limit 0.5 rad/s");
+  }
+  SUBCASE("a CSV trajectory may name its columns by joint name, in any order") {
+    std::string named = "time,joint6,joint5,joint4,joint3,joint2,joint1\n", plain;
+    for (int s = 0; s < 5; ++s) {
+      named += fmt::format("{},{},{},{},{},{},{}\n", s, 0.06 * s, 0.05 * s, 0.04 * s, 0.03 * s, 0.02 * s, 0.01 * s);
+      plain += fmt::format("{},{},{},{},{},{},{}\n", s, 0.01 * s, 0.02 * s, 0.03 * s, 0.04 * s, 0.05 * s, 0.06 * s);
+    }
+    test::write_file(dir / "named.csv", named);
+    test::write_file(dir / "plain.csv", plain);
+    const auto analyze = [&](const std::string& csv) {
+      const test::CommandResult a = test::run_cli("analyze --robot " + bravo + " --tip link7 --trajectory " +
+                                                  quoted(dir / csv) + " --output " + quoted(dir / (csv + ".json")));
+      INFO(a.output);
+      REQUIRE(a.exit_code == 0);
+      return test::read_json(dir / (csv + ".json"))["rms"];
+    };
+    CHECK(analyze("named.csv") == analyze("plain.csv"));
+  }
+}
+
+TEST_CASE("cli: the default trajectory of a robot with joint limits moves within them") {
+  const fs::path dir = test::fresh_directory("cli_limits");
+  const test::CommandResult r = test::run_cli("analyze --strict-limits --robot " +
+                                              quoted(fs::path(test::source_path("tests/data/example-robot-data/kinova.urdf"))) +
+                                              " --csv " + quoted(dir / "csv"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("<built-in eq. (28) within the joint limits: T = 10 s, 1001 samples>") != std::string::npos);
+  CHECK(r.output.find("warning") == std::string::npos);
+  // Without the limits' rule, joint 2 (0.82..5.46 rad) would start at 0.
+  const Robot jaco = load_robot(test::source_path("tests/data/example-robot-data/kinova.urdf"));
+  const Trajectory t = default_trajectory(jaco);
+  CHECK(t.q(0, 1) == jaco.links[1].file_joint.limits.lower);
+  CHECK(t.q(1000, 1) == doctest::Approx(jaco.links[1].file_joint.limits.lower + std::numbers::pi).epsilon(1e-15));
+  CHECK(joint_limit_violations(jaco, default_trajectory(6)).size() == 3);
+  // The PUMA (no limits) keeps the paper's motion.
+  const Trajectory puma = default_trajectory(default_robot());
+  CHECK(puma.source == default_trajectory(6).source);
+  CHECK(puma.q == default_trajectory(6).q);
 }

@@ -36,7 +36,7 @@ TEST_CASE("plugins: unknown names list what is available") {
 
 TEST_CASE("plugins: files that cannot be trusted are refused by name") {
   CHECK_THROWS_WITH_AS(PluginRegistry({fixture("wrong_api")}).create_model("sevenpoint", {}),
-                       doctest::Contains("cfw_model_wrong_api.so: plugin API version 4, but this cfw has API version 3"),
+                       doctest::Contains("cfw_model_wrong_api.so: plugin API version 5, but this cfw has API version 4"),
                        PluginError);
   CHECK_THROWS_WITH_AS(PluginRegistry({fixture("no_descriptor")}).list(PluginKind::model),
                        doctest::Contains("cfw_model_no_descriptor.so: not a cfw plugin (no cfw_plugin_descriptor symbol)"),

@@ -138,6 +138,51 @@ TEST_CASE("trajectory: files, and their errors with file, line and field") {
     CHECK_THROWS_WITH_AS(load_trajectory((dir / "text.csv").string(), 1),
                          doctest::Contains("text.csv:3: column 2: expected a number, got 'x'"), InputError);
   }
+  SUBCASE("CSV header: only its documented names, columns by joint name in any order") {
+    // Each first row below used to be taken for a header and dropped without a word.
+    for (const auto& [first, message] :
+         {std::pair{"zero,0,0\n", "f.csv:1: column 1: expected a number, got 'zero' (a header line starts with 'time')"},
+          std::pair{"-1,1e999,0\n", "f.csv:1: column 2: value out of the range of doubles, got '1e999'"},
+          std::pair{"-1,0x10,0\n", "f.csv:1: column 2: expected a number, got '0x10'"}}) {
+      test::write_file(dir / "f.csv", std::string(first) + "1,0,0\n2,0,0\n3,0,0\n4,0,0\n");
+      CHECK_THROWS_WITH_AS(load_trajectory((dir / "f.csv").string(), 2), doctest::Contains(message), InputError);
+    }
+    const std::vector<std::string> names{"shoulder", "elbow"};
+    test::write_file(dir / "named.csv", "time,elbow,shoulder\n0,0,1\n1,1,3\n2,4,5\n3,9,7\n");
+    test::write_file(dir / "plain.csv", "0,1,0\n1,3,1\n2,5,4\n3,7,9\n");
+    const Trajectory named = load_trajectory((dir / "named.csv").string(), 2, names);
+    const Trajectory plain = load_trajectory((dir / "plain.csv").string(), 2, names);
+    CHECK(named.q == plain.q);
+    CHECK(named.qdd == plain.qdd);
+    test::write_file(dir / "derivatives.csv", "time,qdd_elbow,qd2,elbow,q1,qd_shoulder,qdd1\n0,6,5,4,3,2,1\n1,6,5,4,3,2,1\n"
+                                              "2,6,5,4,3,2,1\n3,6,5,4,3,2,1\n");
+    const Trajectory derivatives = load_trajectory((dir / "derivatives.csv").string(), 2, names);
+    CHECK(derivatives.q.row(0) == Eigen::RowVector2d(3, 4));
+    CHECK(derivatives.qd.row(0) == Eigen::RowVector2d(2, 5));
+    CHECK(derivatives.qdd.row(0) == Eigen::RowVector2d(1, 6));
+    const auto error = [&](const std::string& text) {
+      test::write_file(dir / "h.csv", text);
+      try {
+        load_trajectory((dir / "h.csv").string(), 2, names);
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+      return std::string("accepted");
+    };
+    CHECK(error("time,q1,wrist\n0,0,0\n") ==
+          (dir / "h.csv").string() + ":1: column 3: 'wrist' is not a column name: expected time, then q1..q2 or the joint "
+                                     "names (shoulder, elbow, ...), then optionally qd1..qd2 and qdd1..qdd2 (or qd_<joint>, "
+                                     "qdd_<joint>)");
+    CHECK(error("time,q1,shoulder\n0,0,0\n") ==
+          (dir / "h.csv").string() + ":1: column 3: 'shoulder' is the same joint and quantity as column 2 ('q1')");
+    CHECK(error("time,qd1,qd2\n0,0,0\n") ==
+          (dir / "h.csv").string() + ":1: column 2: 'qd1' is not a column name: expected time, then q1..q2 or the joint "
+                                     "names (shoulder, elbow, ...), then optionally qd1..qd2 and qdd1..qdd2 (or qd_<joint>, "
+                                     "qdd_<joint>)");
+    CHECK(error("time,q1\n0,0\n") ==
+          (dir / "h.csv").string() + ":1: header: expected 3 columns (time,q1..q2) or 7 (with velocities and accelerations), got 2");
+    CHECK(error("time,q1,q2\n0,0,0,1,1,1,1\n") == (dir / "h.csv").string() + ":2: 7 columns, but the header has 3");
+  }
   SUBCASE("YAML cycloidal") {
     test::write_file(dir / "c.yaml", "type: cycloidal\nsamples: 11\nperiod: 2\nend: 90\n");
     const Trajectory loaded = load_trajectory((dir / "c.yaml").string(), 3);

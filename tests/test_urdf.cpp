@@ -187,7 +187,9 @@ TEST_CASE("urdf: trees, loops, unsupported joints and unphysical links are refus
   <link name="b">)" + kMovingLink + R"(</link>
   <joint name="j3" type="prismatic"><parent link="a"/><child link="c"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
   <link name="c">)" + kMovingLink + "</link>\n"), "tree.urdf"),
-                       doctest::Contains("tree.urdf:5: the body of link 'a' has 2 moving joints ('j2', 'j3'): a tree"), InputError);
+                       doctest::Contains("tree.urdf:5: the moving joints form a tree: 'j2', 'j3' leave link 'a'; cfw analyses "
+                                         "one serial chain: add --tip LINK with LINK one of a (the chain up to where "
+                                         "the branches leave), b, c, e.g. --tip a"), InputError);
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="base"/><child link="a"/></joint>
 )"), "loop.urdf"),
                        doctest::Contains("loop.urdf:5: link 'a' is the child of joints 'j1' and 'j2': a closed loop"), InputError);
@@ -246,4 +248,128 @@ TEST_CASE("urdf: cfw run --urdf-out writes the realizable optimum, and cfw analy
     CHECK(analysis["rms"]["force"][j].get<double>() == doctest::Approx(rms.force[j]).epsilon(1e-12));
     CHECK(analysis["rms"]["moment"][j].get<double>() == doctest::Approx(rms.moment[j]).epsilon(1e-12));
   }
+}
+
+namespace {
+
+std::string read_text(const std::string& relative) {
+  std::ifstream in(test::source_path(relative));
+  REQUIRE(in);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE_MESSAGE(at != std::string::npos, from);
+  REQUIRE(text.find(from, at + 1) == std::string::npos);
+  text.replace(at, from.size(), to);
+}
+
+// bravo7_gripper.urdf with masses given to its fingers (the file has none), so that where they are
+// locked changes the reactions of the arm.
+std::string bravo_with_heavy_fingers() {
+  std::string text = read_text("tests/data/example-robot-data/bravo7_gripper.urdf");
+  replace_once(text, "<link name=\"bravo_finger1_link\">",
+               "<link name=\"bravo_finger1_link\"><inertial><origin xyz=\"0.07 0.02 0.01\" rpy=\"0.3 0 0.2\"/><mass "
+               "value=\"0.4\"/><inertia ixx=\"0.0002\" ixy=\"0\" ixz=\"0\" iyy=\"0.0009\" iyz=\"0\" izz=\"0.001\"/></inertial>");
+  replace_once(text, "<link name=\"bravo_finger2_link\">",
+               "<link name=\"bravo_finger2_link\"><inertial><origin xyz=\"0.06 -0.03 0\"/><mass value=\"0.3\"/><inertia "
+               "ixx=\"0.0001\" ixy=\"0\" ixz=\"0\" iyy=\"0.0007\" iyz=\"0\" izz=\"0.0007\"/></inertial>");
+  return text;
+}
+
+// The same file frozen by hand: the finger joints made fixed, their origins turned by the value
+// about the axis (<axis> is in the joint frame: R_origin * R(axis, value)).
+std::string frozen(std::string text, double finger1, double finger2) {
+  const auto freeze = [&](const std::string& joint, const std::string& origin, const Vector3& xyz_value,
+                          const Vector3& rpy_value, const Vector3& axis, double value) {
+    const Matrix3 r = (Eigen::AngleAxisd(rpy_value.z(), Vector3::UnitZ()) * Eigen::AngleAxisd(rpy_value.y(), Vector3::UnitY()) *
+                       Eigen::AngleAxisd(rpy_value.x(), Vector3::UnitX()) * Eigen::AngleAxisd(value, axis))
+                          .toRotationMatrix();
+    replace_once(text, "<joint name=\"" + joint + "\" type=\"revolute\">", "<joint name=\"" + joint + "\" type=\"fixed\">");
+    replace_once(text, origin, fmt::format(R"(<origin xyz="{}" rpy="{}"/>)", xyz(xyz_value), rpy(r)));
+  };
+  freeze("bravo_finger1_joint", R"(<origin xyz="0.0 -0.033 0" rpy="0 1.57 0"/>)", Vector3(0, -0.033, 0),
+         Vector3(0, 1.57, 0), -Vector3::UnitZ(), finger1);
+  freeze("bravo_finger2_joint", R"(<origin xyz="0 0.033 0" rpy="0 1.57 0"/>)", Vector3(0, 0.033, 0), Vector3(0, 1.57, 0),
+         Vector3::UnitZ(), finger2);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("urdf: --tip in a tree locks the joints off the chain and merges their links at that pose") {
+  const std::string text = bravo_with_heavy_fingers();
+  ChainSelection selection;
+  selection.tip = "link7";
+  SUBCASE("without --tip the tree is refused, naming where the branches leave and the option to add") {
+    CHECK_THROWS_WITH_AS(parse_urdf(text, "bravo.urdf"),
+                         doctest::Contains("bravo.urdf:234: the moving joints form a tree: 'bravo_finger1_joint', "
+                                           "'bravo_finger2_joint' leave link 'bravo_finger_jaws_base_link' (fixed to "
+                                           "'link7'); cfw analyses one serial chain: add --tip LINK with LINK one of link7 "
+                                           "(the chain up to where the branches leave), bravo_finger1_link, "
+                                           "bravo_finger2_link, e.g. --tip link7"),
+                         InputError);
+  }
+  SUBCASE("the file as published: fingers without mass, locked at 0") {
+    const Robot robot = parse_urdf(read_text("tests/data/example-robot-data/bravo7_gripper.urdf"), "bravo.urdf", selection);
+    REQUIRE(robot.joint_count() == 6);
+    CHECK(robot.links.back().name == "link7");
+    REQUIRE(robot.locked.size() == 2);
+    CHECK(robot.locked[0].name == "bravo_finger1_joint");
+    CHECK(robot.locked[0].value == 0);
+    CHECK(robot.locked[1].name == "bravo_finger2_joint");
+    CHECK(robot.links.back().file_joint.merged ==
+          std::vector<std::string>{"force_torque_sensor", "bravo_finger_jaws_base_link", "bravo_finger1_link",
+                                   "bravo_finger2_link", "grasping_poing"});
+    check_same_reactions(robot, parse_urdf(frozen(read_text("tests/data/example-robot-data/bravo7_gripper.urdf"), 0, 0), "frozen.urdf"), true);
+  }
+  // Default (0, clamped into [0, 1]), inside the limits, and at the upper limit.
+  for (const auto& [finger1, finger2] : {std::pair{0.0, 0.0}, std::pair{0.35, 0.8}, std::pair{1.0, 1.0}}) {
+    CAPTURE(finger1);
+    CAPTURE(finger2);
+    ChainSelection locked = selection;
+    if (finger1 != 0) locked.locks = {{"bravo_finger1_joint", finger1}, {"bravo_finger2_joint", finger2}};
+    const Robot robot = parse_urdf(text, "bravo.urdf", locked);
+    REQUIRE(robot.joint_count() == 6);
+    CHECK(robot.locked[1].value == finger2);
+    CHECK(robot.locked[1].reason == (finger1 != 0 ? "--lock" : "default: 0 clamped into its limits"));
+    const Robot by_hand = parse_urdf(frozen(text, finger1, finger2), "frozen.urdf");
+    REQUIRE(by_hand.joint_count() == 6);
+    check_same_reactions(robot, by_hand, true);
+  }
+  // The finger pose matters (the comparison above would pass for any pose otherwise).
+  ChainSelection open = selection;
+  open.locks = {{"bravo_finger1_joint", 1.0}};
+  CHECK((parse_urdf(text, "bravo.urdf", open).inertial_parameters() - parse_urdf(text, "bravo.urdf", selection).inertial_parameters())
+            .norm() > 1e-5);
+}
+
+TEST_CASE("urdf: --base, --tip and --lock name what they refer to") {
+  const std::string text = bravo_with_heavy_fingers();
+  const auto refused = [&](ChainSelection selection) { return parse_urdf(text, "bravo.urdf", selection); };
+  CHECK_THROWS_WITH_AS(refused({"", "link9", {}, false}), doctest::Contains("bravo.urdf: --tip 'link9': no link of that name; links: "), InputError);
+  CHECK_THROWS_WITH_AS(refused({"link3", "link2", {}, false}), "bravo.urdf: --tip 'link2' is not below --base 'link3'", InputError);
+  CHECK_THROWS_WITH_AS(refused({"", "link7", {{"finger", 0.1}}, false}),
+                       doctest::Contains("bravo.urdf: --lock finger=0.1: no joint of that name; moving joints: "), InputError);
+  CHECK_THROWS_WITH_AS(refused({"", "link7", {{"joint3", 0.1}}, false}),
+                       doctest::Contains("--lock joint3: joint 'joint3' is on the chain from 'link1' to 'link7'"), InputError);
+  CHECK_THROWS_WITH_AS(refused({"", "link7", {{"bravo_finger1_joint", 1.5}}, false}),
+                       doctest::Contains("--lock bravo_finger1_joint=1.5: outside the joint's limits [0, 1]"), InputError);
+  CHECK_THROWS_WITH_AS(refused({"", "link7", {{"FT_fixed_1", 0}}, false}),
+                       doctest::Contains("--lock FT_fixed_1=0: joint 'FT_fixed_1' is fixed"), InputError);
+  // Locking both fingers leaves one chain: no --tip needed.
+  const Robot locked = refused({"", "", {{"bravo_finger1_joint", 0.2}, {"bravo_finger2_joint", 0.2}}, false});
+  CHECK(locked.joint_count() == 6);
+  // A --base inside the arm: the joints above it are locked too, and gravity is turned into the
+  // base link's frame (joint2 about y by 1 rad, the rest as at 0).
+  const Robot upper = refused({"link3", "link7", {{"joint2", 1.0}}, false});
+  const Robot upper_at_zero = refused({"link3", "link7", {}, false});
+  REQUIRE(upper.joint_count() == 4);
+  CHECK(upper.links.front().file_joint.name == "joint3");
+  CHECK(std::abs(upper.gravity.norm() - 9.81) < 1e-12);
+  CHECK(std::abs(upper.gravity.dot(upper_at_zero.gravity) - 9.81 * 9.81 * std::cos(1.0)) < 1e-9);
+  CHECK(upper.locked.front().name == "joint1");
+  CHECK(upper.locked[1].name == "joint2");
+  CHECK(upper.locked[1].value == 1.0);
 }

@@ -448,7 +448,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
       robots.emplace(c.robot_file, c.robot_file.empty() ? default_robot() : load_robot(c.robot_file));
     c.request.robot = robots.at(c.robot_file);
     const Index joints = c.request.robot.joint_count();
-    c.request.trajectory = c.trajectory_file.empty() ? default_trajectory(joints) : load_trajectory(c.trajectory_file, joints);
+    c.request.trajectory = c.trajectory_file.empty() ? default_trajectory(c.request.robot) : load_trajectory(c.trajectory_file, joints);
     c.request.model = c.model;
     c.request.objective = c.objective;
     c.request.model_options = assignments(c.model_options);

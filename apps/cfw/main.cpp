@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -37,6 +39,9 @@ constexpr double kWatchdogGrace = 2.0;
 struct InputOptions {
   std::string robot, trajectory, output, csv_directory, urdf_output;
   std::vector<std::string> plugin_path;
+  cfw::ChainSelection chain;       // --base, --tip, --fixed-base (and --lock, parsed from `locks`)
+  std::vector<std::string> locks;  // --lock JOINT=VALUE
+  bool strict_limits = false;
 };
 
 // --plot DIR [--plot-format F] [--plot-size WxH] on run and analyze; cfw plot has the same as
@@ -81,15 +86,53 @@ void add_input_options(CLI::App& command, InputOptions& input) {
   command.add_option("--output", input.output, "write the result as JSON to this file");
   command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory");
   command.add_option("--plugin-path", input.plugin_path, "directory searched for plugins first (repeatable)");
+  command.add_option("--tip", input.chain.tip, "URDF/MJCF tree: the link (body) that ends the chain to analyse");
+  command.add_option("--base", input.chain.base, "URDF/MJCF tree: the link (body) the chain starts from (default: the root)");
+  command.add_option("--lock", input.locks,
+                     "JOINT=VALUE (rad or m): hold a joint off the chain there (repeatable; default 0 clamped into its "
+                     "limits)");
+  command.add_flag("--fixed-base", input.chain.fixed_base, "weld floating and planar joints at their origin");
+  command.add_flag("--strict-limits", input.strict_limits,
+                   "a trajectory outside a joint's position or velocity limit is an error, not a warning");
+}
+
+// --lock JOINT=VALUE, the value a finite number.
+std::pair<std::string, double> parse_lock(const std::string& text) {
+  const auto [joint, value] = cfw::parse_assignment(text, "--lock");
+  double number = 0;
+  const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), number);
+  if (error != std::errc() || end != value.data() + value.size() || !std::isfinite(number))
+    throw cfw::InputError(fmt::format("--lock {}: expected JOINT=VALUE with a finite number (rad or m), got '{}'", text, value));
+  return {joint, number};
 }
 
 cfw::Robot load_robot(const InputOptions& input) {
-  return input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot);
+  cfw::ChainSelection chain = input.chain;
+  for (const std::string& lock : input.locks) chain.locks.push_back(parse_lock(lock));
+  if (input.robot.empty() && !chain.empty())
+    throw cfw::InputError("--base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF --robot; the "
+                          "default robot is one chain already");
+  cfw::Robot robot = input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot, chain);
+  for (const std::string& warning : robot.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  return robot;
 }
 
+std::vector<std::string> joint_names(const cfw::Robot& robot) {
+  std::vector<std::string> names;
+  for (const cfw::Link& link : robot.links) names.push_back(link.file_joint.name);
+  return names;
+}
+
+// The trajectory, checked against the robot file's joint limits: warnings, or with --strict-limits an error.
 cfw::Trajectory load_trajectory(const InputOptions& input, const cfw::Robot& robot) {
-  return input.trajectory.empty() ? cfw::default_trajectory(robot.joint_count())
-                                  : cfw::load_trajectory(input.trajectory, robot.joint_count());
+  cfw::Trajectory trajectory = input.trajectory.empty() ? cfw::default_trajectory(robot)
+                                                        : cfw::load_trajectory(input.trajectory, robot.joint_count(), joint_names(robot));
+  const std::vector<std::string> violations = cfw::joint_limit_violations(robot, trajectory);
+  if (input.strict_limits && !violations.empty())
+    throw cfw::InputError(fmt::format("trajectory {} (--strict-limits): {}", trajectory.source, fmt::join(violations, "; ")));
+  for (const std::string& violation : violations)
+    std::fprintf(stderr, "warning: trajectory %s: %s\n", trajectory.source.c_str(), violation.c_str());
+  return trajectory;
 }
 
 cfw::OptionAssignments assignments(const std::vector<std::string>& texts, const char* flag) {

@@ -72,6 +72,60 @@ json options_json(const OptionAssignments& options) {
   return object;
 }
 
+// A number, or "-" (text) and null (JSON) for a limit the file does not give.
+std::string limit_text(double value) { return std::isfinite(value) ? fmt::format("{:.6g}", value) : "-"; }
+json limit_json(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+// The robot line and the joint table: what each joint of the chain is in the robot file, and the
+// joints of the file held off the chain.
+std::string robot_text(const Robot& robot) {
+  std::string out = fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
+  out += fmt::format("{:>6}  {:<20} {:<20} {:<11} {:<20} {:>10} {:>10} {:>10}  {}\n", "joint", "name", "link", "type",
+                     "axis", "lower", "upper", "velocity", "merged links");
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const Link& link = robot.links[i];
+    const FileJoint& joint = link.file_joint;
+    out += fmt::format("{:>6}  {:<20} {:<20} {:<11} {:<20} {:>10} {:>10} {:>10}  {}\n", i + 1,
+                       joint.name.empty() ? "-" : joint.name, link.name, joint.type,
+                       fmt::format("{:.4g} {:.4g} {:.4g}", joint.axis.x(), joint.axis.y(), joint.axis.z()),
+                       limit_text(joint.limits.lower), limit_text(joint.limits.upper), limit_text(joint.limits.velocity),
+                       joint.merged.empty() ? "-" : fmt::format("{}", fmt::join(joint.merged, ", ")));
+  }
+  for (const LockedJoint& locked : robot.locked)
+    out += fmt::format("locked  {} = {:.6g} ({})\n", locked.name, locked.value, locked.reason);
+  return out;
+}
+
+json robot_json(const Robot& robot) {
+  json joints = json::array();
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const Link& link = robot.links[i];
+    const FileJoint& joint = link.file_joint;
+    joints.push_back({{"index", i + 1},
+                      {"name", joint.name},
+                      {"link", link.name},
+                      {"type", joint.type},
+                      {"axis", to_json(Vector(joint.axis))},
+                      {"lower", limit_json(joint.limits.lower)},
+                      {"upper", limit_json(joint.limits.upper)},
+                      {"velocity", limit_json(joint.limits.velocity)},
+                      {"merged_links", joint.merged}});
+  }
+  json locked = json::array();
+  for (const LockedJoint& joint : robot.locked)
+    locked.push_back({{"name", joint.name}, {"value", joint.value}, {"reason", joint.reason}});
+  return {{"name", robot.name}, {"source", robot.source}, {"joints", robot.joint_count()},
+          {"joint_table", joints}, {"locked_joints", locked}};
+}
+
+// What the robot loader and the limit check warned about (also printed on stderr).
+json warnings_json(const Robot& robot, const Trajectory& trajectory) {
+  std::vector<std::string> warnings = robot.warnings;
+  for (const std::string& violation : joint_limit_violations(robot, trajectory))
+    warnings.push_back(fmt::format("trajectory {}: {}", trajectory.source, violation));
+  return warnings;
+}
+
 json rms_json(const RmsTable& rms, MomentMode mode) {
   return {{"force", to_json(force_rms(rms, mode))}, {"moment", to_json(moment_rms(rms, mode))}};
 }
@@ -81,8 +135,7 @@ json rms_json(const RmsTable& rms, MomentMode mode) {
 std::string run_text(const OptimizationRequest& request, const OptimizationResult& result) {
   const Robot& robot = request.robot;
   const MomentMode mode = result.moment_mode;
-  std::string out;
-  out += fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count());
+  std::string out = robot_text(robot);
   out += trajectory_line(request.trajectory);
   out += fmt::format("problem     model {} ({} variables{}), objective {} (moment={}), solver {}\n\n", request.model,
                      result.variable_count,
@@ -159,8 +212,9 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
                        {"constraint_violation", record.constraint_violation}});
   const SolverSummary& s = result.summary;
   json document = {
-      {"robot", {{"name", request.robot.name}, {"source", request.robot.source}, {"joints", request.robot.joint_count()}}},
+      {"robot", robot_json(request.robot)},
       {"trajectory", trajectory_json(request.trajectory)},
+      {"warnings", warnings_json(request.robot, request.trajectory)},
       {"model", {{"name", request.model}, {"options", options_json(request.model_options)}, {"variables", result.variable_count}}},
       {"objective", {{"name", request.objective}, {"options", options_json(request.objective_options)},
                      {"moment", mode_name(mode)}}},
@@ -189,8 +243,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
 }
 
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
-  std::string out = fmt::format("robot       {} ({}), {} joints\n", robot.name, robot.source, robot.joint_count()) +
-                    trajectory_line(trajectory) + "\n";
+  std::string out = robot_text(robot) + trajectory_line(trajectory) + "\n";
   out += "RMS over the trajectory: force |f| (N), moment |n| (N m, full and constraint part), drive effort\n";
   out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", "joint", "f", "n full", "n constraint", "drive");
   for (Index i = 0; i < robot.joint_count(); ++i)
@@ -201,8 +254,9 @@ std::string analysis_text(const Robot& robot, const Trajectory& trajectory, cons
 
 std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
   json document = {
-      {"robot", {{"name", robot.name}, {"source", robot.source}, {"joints", robot.joint_count()}}},
+      {"robot", robot_json(robot)},
       {"trajectory", trajectory_json(trajectory)},
+      {"warnings", warnings_json(robot, trajectory)},
       {"rms",
        {{"force", to_json(rms.force)},
         {"force_constraint", to_json(rms.force_constraint)},

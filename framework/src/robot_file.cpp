@@ -41,6 +41,7 @@ Link read_link(const yaml::Context& c, const YAML::Node& node, const std::string
   dh.alpha = angle_scale * yaml::real(c, yaml::required(c, node, field, "alpha"), field + ".alpha");
   dh.theta = angle_scale * yaml::real_or(c, node, field, "theta", 0);
   set_dh_parameters(link, dh);
+  link.file_joint.type = link.joint == JointType::revolute ? "revolute" : "prismatic";
 
   const YAML::Node mass = yaml::required(c, node, field, "mass");
   link.mass = yaml::real(c, mass, field + ".mass");
@@ -83,10 +84,14 @@ Robot parse_robot(const std::string& text, const std::string& source_name) {
   return robot;
 }
 
-Robot load_robot(const std::string& path) {
+Robot load_robot(const std::string& path, const ChainSelection& selection) {
   const std::string text = read_text_file(path, "robot");
   const bool xml = path.ends_with(".urdf") || (text.find('<') != std::string::npos && text.find_first_not_of(" \t\r\n") == text.find('<'));
-  return xml ? parse_urdf(text, path) : parse_robot(text, path);
+  if (xml) return parse_urdf(text, path, selection);
+  if (!selection.empty())
+    throw InputError(fmt::format("{}: --base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF tree; a "
+                                 "native robot file is one chain already", path));
+  return parse_robot(text, path);
 }
 
 }  // namespace cfw

@@ -154,6 +154,56 @@ Trajectory default_trajectory(Index joints) {
   return trajectory;
 }
 
+Trajectory default_trajectory(const Robot& robot) {
+  std::vector<CycloidalJoint> joints;
+  bool within_limits = false;
+  for (const Link& link : robot.links) {
+    const JointLimits& limits = link.file_joint.limits;
+    CycloidalJoint joint{0, std::numbers::pi, 10};
+    if (!(limits.lower <= 0 && std::numbers::pi <= limits.upper) && limits.lower <= limits.upper) {
+      within_limits = true;
+      joint.start = std::clamp(0.0, limits.lower, limits.upper);
+      joint.end = limits.upper - joint.start >= joint.start - limits.lower
+                      ? std::min(joint.start + std::numbers::pi, limits.upper)
+                      : std::max(joint.start - std::numbers::pi, limits.lower);
+    }
+    joints.push_back(joint);
+  }
+  if (!within_limits) return default_trajectory(robot.joint_count());
+  Trajectory trajectory = cycloidal_trajectory(joints, 1001);
+  trajectory.source = "<built-in eq. (28) within the joint limits: T = 10 s, 1001 samples>";
+  return trajectory;
+}
+
+std::vector<std::string> joint_limit_violations(const Robot& robot, const Trajectory& trajectory) {
+  // A trajectory that reaches a limit exactly (the default one does) keeps it.
+  const auto beyond = [](double value, double bound) { return value > bound + 1e-9 * std::max(1.0, std::abs(bound)); };
+  std::vector<std::string> violations;
+  for (Index j = 0; j < robot.joint_count() && j < trajectory.joint_count(); ++j) {
+    const FileJoint& joint = robot.links[j].file_joint;
+    const bool revolute = robot.links[j].joint == JointType::revolute;
+    const std::string name = joint.name.empty() ? fmt::format("joint {}", j + 1) : fmt::format("joint {} ('{}')", j + 1, joint.name);
+    for (Index s = 0; s < trajectory.sample_count(); ++s) {
+      const double q = trajectory.q(s, j);
+      if (beyond(q, joint.limits.upper) || beyond(-q, -joint.limits.lower)) {
+        violations.push_back(fmt::format("{} leaves its position limits [{:.6g}, {:.6g}] {}: {:.6g} at sample {} (t = {:.6g} s)", name,
+                                         joint.limits.lower, joint.limits.upper, revolute ? "rad" : "m", q, s + 1,
+                                         trajectory.time[s]));
+        break;
+      }
+    }
+    for (Index s = 0; s < trajectory.sample_count(); ++s) {
+      const double qd = trajectory.qd(s, j);
+      if (beyond(std::abs(qd), joint.limits.velocity)) {
+        violations.push_back(fmt::format("{} exceeds its velocity limit {:.6g} {}: {:.6g} at sample {} (t = {:.6g} s)", name,
+                                         joint.limits.velocity, revolute ? "rad/s" : "m/s", qd, s + 1, trajectory.time[s]));
+        break;
+      }
+    }
+  }
+  return violations;
+}
+
 Trajectory quintic_trajectory(const std::vector<QuinticJoint>& joints, Index samples) {
   std::vector<Span> spans;
   for (const auto& joint : joints) {
@@ -301,56 +351,123 @@ void smooth_by_spline(const Vector& time, const Matrix& q, const Vector& noise, 
 
 namespace {
 
+// The cells of one CSV line, without surrounding blanks.
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  for (std::size_t begin = 0;;) {
+    const auto comma = line.find(',', begin);
+    std::string cell = line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    cell.erase(0, cell.find_first_not_of(" \t"));
+    cell.erase(cell.find_last_not_of(" \t") + 1);
+    cells.push_back(std::move(cell));
+    if (comma == std::string::npos) return cells;
+    begin = comma + 1;
+  }
+}
+
+std::string column_count_error(Index joints, std::size_t count) {
+  return fmt::format("expected {} columns (time,q1..q{}) or {} (with velocities and accelerations), got {}", 1 + joints,
+                     joints, 1 + 3 * joints, count);
+}
+
+// The header line: where each column's values go in a row laid out as time, q1..qn, qd1..qdn,
+// qdd1..qddn. Names: `time` first, then q1..qn or the joint names (any order), then optionally
+// qd1..qdn or qd_<joint> and qdd1..qddn or qdd_<joint>.
+std::vector<Index> csv_header(const std::vector<std::string>& cells, const std::string& where, Index joints,
+                              const std::vector<std::string>& joint_names) {
+  if (static_cast<Index>(cells.size()) != 1 + joints && static_cast<Index>(cells.size()) != 1 + 3 * joints)
+    throw InputError(fmt::format("{}: header: {}", where, column_count_error(joints, cells.size())));
+  const auto slot_of = [&](const std::string& cell) -> Index {
+    const char* prefixes[] = {"", "qd_", "qdd_"};
+    for (Index quantity = 2; quantity >= 0; --quantity) {
+      const std::string prefix = prefixes[quantity];
+      for (Index j = 0; j < static_cast<Index>(joint_names.size()) && j < joints; ++j)
+        if (!joint_names[j].empty() && cell == prefix + joint_names[j]) return 1 + quantity * joints + j;
+    }
+    const char* numbered[] = {"q", "qd", "qdd"};
+    for (Index quantity = 2; quantity >= 0; --quantity) {
+      const std::string prefix = numbered[quantity];
+      if (cell.rfind(prefix, 0) != 0 || cell.size() == prefix.size()) continue;
+      Index k = 0;
+      const char* digits = cell.data() + prefix.size();
+      const auto [end, error] = std::from_chars(digits, cell.data() + cell.size(), k);
+      if (error == std::errc() && end == cell.data() + cell.size() && digits[0] != '0' && k >= 1 && k <= joints)
+        return 1 + quantity * joints + k - 1;
+    }
+    return -1;
+  };
+  std::string named;  // the first two joint names, for the message
+  for (Index j = 0; j < static_cast<Index>(joint_names.size()) && j < 2; ++j)
+    if (!joint_names[j].empty()) named += joint_names[j] + ", ";
+  const std::string expected = fmt::format(
+      "expected time, then q1..q{0}{1}, then optionally qd1..qd{0} and qdd1..qdd{0}{2}", joints,
+      named.empty() ? "" : fmt::format(" or the joint names ({}...)", named),
+      named.empty() ? "" : " (or qd_<joint>, qdd_<joint>)");
+  std::vector<Index> slots{0};
+  std::vector<Index> column_of(1 + 3 * joints, 0);
+  for (std::size_t c = 1; c < cells.size(); ++c) {
+    const Index slot = slot_of(cells[c]);
+    if (slot < 0 || (cells.size() == static_cast<std::size_t>(1 + joints) && slot > joints))
+      throw InputError(fmt::format("{}: column {}: '{}' is not a column name: {}", where, c + 1, cells[c], expected));
+    if (column_of[slot] != 0)
+      throw InputError(fmt::format("{}: column {}: '{}' is the same joint and quantity as column {} ('{}')", where, c + 1,
+                                   cells[c], column_of[slot] + 1, cells[column_of[slot]]));
+    column_of[slot] = static_cast<Index>(c);
+    slots.push_back(slot);
+  }
+  return slots;
+}
+
+// One data cell: a finite number, or an error naming the line and column.
+double csv_number(const std::string& cell, const std::string& where, std::size_t column, bool first_line) {
+  double value = 0;
+  const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  if (ec == std::errc::result_out_of_range)
+    throw InputError(fmt::format("{}: column {}: value out of the range of doubles, got '{}'", where, column, cell));
+  if (ec != std::errc() || ptr != cell.data() + cell.size() || cell.empty())
+    throw InputError(fmt::format("{}: column {}: expected a number, got '{}'{}", where, column, cell,
+                                 first_line ? " (a header line starts with 'time')" : ""));
+  if (!std::isfinite(value))
+    throw InputError(fmt::format("{}: column {}: value must be finite, got '{}'", where, column, cell));
+  return value;
+}
+
 // A CSV trajectory file as given; with_derivatives tells whether it has qd and qdd columns.
-Trajectory read_csv_trajectory(const std::string& path, Index joints, bool& with_derivatives) {
+Trajectory read_csv_trajectory(const std::string& path, Index joints, const std::vector<std::string>& joint_names,
+                               bool& with_derivatives) {
   std::istringstream in(read_text_file(path, "trajectory"));
   std::vector<std::vector<double>> rows;
+  std::vector<Index> slots;  // from the header; empty: columns in the documented order
+  bool first_line = true;
   std::string line;
   long line_number = 0;
-  Index columns = -1;
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-    std::vector<double> values;
-    std::size_t begin = 0;
-    std::string not_a_number;  // the first cell that is not a number, as "column k: ... 'cell'"
-    while (true) {
-      const auto comma = line.find(',', begin);
-      std::string cell = line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
-      cell.erase(0, cell.find_first_not_of(" \t"));
-      cell.erase(cell.find_last_not_of(" \t") + 1);
-      double value = 0;
-      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-      if (ec != std::errc() || ptr != cell.data() + cell.size() || cell.empty()) {
-        if (not_a_number.empty())
-          not_a_number = fmt::format("column {}: expected a number, got '{}'", values.size() + 1, cell);
-      } else if (!std::isfinite(value)) {
-        throw InputError(fmt::format("{}:{}: column {}: value must be finite, got '{}'", path, line_number,
-                                     values.size() + 1, cell));
-      }
-      values.push_back(value);
-      if (comma == std::string::npos) break;
-      begin = comma + 1;
+    const std::string where = fmt::format("{}:{}", path, line_number);
+    const std::vector<std::string> cells = csv_cells(line);
+    if (first_line && cells[0] == "time") {
+      slots = csv_header(cells, where, joints, joint_names);
+      first_line = false;
+      continue;
     }
-    if (!not_a_number.empty()) {
-      if (rows.empty() && columns < 0) {  // a header line
-        columns = static_cast<Index>(values.size());
-        continue;
-      }
-      throw InputError(fmt::format("{}:{}: {}", path, line_number, not_a_number));
-    }
+    std::vector<double> values(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) values[c] = csv_number(cells[c], where, c + 1, first_line);
+    first_line = false;
     const Index count = static_cast<Index>(values.size());
-    if (count != 1 + joints && count != 1 + 3 * joints)
-      throw InputError(fmt::format("{}:{}: expected {} columns (time,q1..q{}) or {} (with velocities and "
-                                   "accelerations), got {}",
-                                   path, line_number, 1 + joints, joints, 1 + 3 * joints, count));
+    if (!slots.empty() && count != static_cast<Index>(slots.size()))
+      throw InputError(fmt::format("{}: {} columns, but the header has {}", where, count, slots.size()));
+    if (count != 1 + joints && count != 1 + 3 * joints) throw InputError(where + ": " + column_count_error(joints, values.size()));
     if (!rows.empty() && count != static_cast<Index>(rows.front().size()))
-      throw InputError(fmt::format("{}:{}: {} columns, but earlier rows have {}", path, line_number, count,
-                                   rows.front().size()));
+      throw InputError(fmt::format("{}: {} columns, but earlier rows have {}", where, count, rows.front().size()));
     if (!rows.empty() && !(values[0] > rows.back()[0]))
-      throw InputError(fmt::format("{}:{}: time must increase strictly ({} after {})", path, line_number,
-                                   values[0], rows.back()[0]));
+      throw InputError(fmt::format("{}: time must increase strictly ({} after {})", where, values[0], rows.back()[0]));
+    if (!slots.empty()) {
+      std::vector<double> ordered(values.size());
+      for (std::size_t c = 0; c < values.size(); ++c) ordered[slots[c]] = values[c];
+      values = std::move(ordered);
+    }
     rows.push_back(std::move(values));
   }
   if (rows.size() < 4) throw InputError(fmt::format("{}: needs at least 4 samples, got {}", path, rows.size()));
@@ -375,9 +492,9 @@ Trajectory read_csv_trajectory(const std::string& path, Index joints, bool& with
   return trajectory;
 }
 
-Trajectory load_csv_trajectory(const std::string& path, Index joints) {
+Trajectory load_csv_trajectory(const std::string& path, Index joints, const std::vector<std::string>& names) {
   bool with_derivatives = false;
-  Trajectory trajectory = read_csv_trajectory(path, joints, with_derivatives);
+  Trajectory trajectory = read_csv_trajectory(path, joints, names, with_derivatives);
   if (!with_derivatives) differentiate_by_spline(trajectory.time, trajectory.q, trajectory.qd, trajectory.qdd);
   return trajectory;
 }
@@ -483,7 +600,8 @@ std::vector<ViaJoint> read_via_joints(const yaml::Context& c, const YAML::Node& 
 }
 
 // A CSV file of positions named by a YAML file, smoothed with the noise given there.
-Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, Index joints) {
+Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, Index joints,
+                               const std::vector<std::string>& names) {
   yaml::check_keys(c, root, "", {"type", "file", "smoothing"});
   const YAML::Node file = yaml::required(c, root, "", "file");
   std::filesystem::path csv = yaml::text(c, file, "file");
@@ -507,7 +625,7 @@ Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, I
     }
   }
   bool with_derivatives = false;
-  Trajectory trajectory = read_csv_trajectory(csv.string(), joints, with_derivatives);
+  Trajectory trajectory = read_csv_trajectory(csv.string(), joints, names, with_derivatives);
   if (with_derivatives) {
     if ((noise.array() > 0).any())
       c.fail(smoothing, "smoothing",
@@ -519,7 +637,7 @@ Trajectory load_referenced_csv(const yaml::Context& c, const YAML::Node& root, I
   return trajectory;
 }
 
-Trajectory load_trajectory_file(const std::string& path, Index joints);
+Trajectory load_trajectory_file(const std::string& path, Index joints, const std::vector<std::string>& names);
 
 // Whether `path` is a YAML task set: checked before a task set loads it as one of its tasks, since
 // a set that named itself (or one that names it) would otherwise recurse without end.
@@ -530,7 +648,8 @@ bool is_task_set_file(const std::string& path) {
 }
 
 // A task set: trajectory files (relative to this one), each with its share of the duty cycle.
-Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index joints) {
+Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index joints,
+                         const std::vector<std::string>& names) {
   yaml::check_keys(c, root, "", {"type", "tasks"});
   const YAML::Node tasks = yaml::required(c, root, "", "tasks");
   if (!tasks.IsSequence() || tasks.size() == 0) c.fail(tasks, "tasks", "expected a non-empty list of tasks");
@@ -551,13 +670,13 @@ Trajectory load_task_set(const yaml::Context& c, const YAML::Node& root, Index j
     if (path.is_relative()) path = std::filesystem::path(c.file).parent_path() / path;
     if (is_task_set_file(path.string()))
       c.fail(file, field + ".trajectory", fmt::format("'{}' is itself a task set; task sets do not nest", path.string()));
-    part.trajectory = load_trajectory_file(path.string(), joints);
+    part.trajectory = load_trajectory_file(path.string(), joints, names);
     parts.push_back(std::move(part));
   }
   return combine_tasks(parts, c.file);
 }
 
-Trajectory load_yaml_trajectory(const std::string& path, Index joints) {
+Trajectory load_yaml_trajectory(const std::string& path, Index joints, const std::vector<std::string>& names) {
   const yaml::Context c{path};
   const YAML::Node root = yaml::load(read_text_file(path, "trajectory"), path);
   if (!root.IsMap()) c.fail(root, "(top level)", "expected a mapping");
@@ -577,9 +696,9 @@ Trajectory load_yaml_trajectory(const std::string& path, Index joints) {
   } else if (type == "via") {
     trajectory = via_trajectory(read_via_joints(c, root, joints), read_samples(c, root));
   } else if (type == "csv") {
-    trajectory = load_referenced_csv(c, root, joints);
+    trajectory = load_referenced_csv(c, root, joints, names);
   } else if (type == "tasks") {
-    trajectory = load_task_set(c, root, joints);
+    trajectory = load_task_set(c, root, joints, names);
   } else {
     c.fail(type_node, "type", fmt::format("expected cycloidal, quintic, via, csv or tasks, got '{}'", type));
   }
@@ -591,16 +710,16 @@ bool ends_with(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-Trajectory load_trajectory_file(const std::string& path, Index joints) {
-  if (ends_with(path, ".csv")) return load_csv_trajectory(path, joints);
-  if (ends_with(path, ".yaml") || ends_with(path, ".yml")) return load_yaml_trajectory(path, joints);
+Trajectory load_trajectory_file(const std::string& path, Index joints, const std::vector<std::string>& names) {
+  if (ends_with(path, ".csv")) return load_csv_trajectory(path, joints, names);
+  if (ends_with(path, ".yaml") || ends_with(path, ".yml")) return load_yaml_trajectory(path, joints, names);
   throw InputError(fmt::format("{}: unknown trajectory format (expected .yaml, .yml or .csv)", path));
 }
 
 }  // namespace
 
-Trajectory load_trajectory(const std::string& path, Index joints) {
-  Trajectory trajectory = load_trajectory_file(path, joints);
+Trajectory load_trajectory(const std::string& path, Index joints, const std::vector<std::string>& joint_names) {
+  Trajectory trajectory = load_trajectory_file(path, joints, joint_names);
   // Finite inputs can still give an infinite motion (a period of 1e-300 s, vias 1e-300 s apart).
   const std::pair<const char*, const Matrix*> quantities[] = {
       {"position", &trajectory.q}, {"velocity", &trajectory.qd}, {"acceleration", &trajectory.qdd}};

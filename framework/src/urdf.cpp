@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 
@@ -105,23 +106,260 @@ Parameters10 inertial_parameters(const urdf::Inertial& inertial, const Placement
                          com_frame.rotation * inertia * com_frame.rotation.transpose());
 }
 
-// A URDF link and everything fixed to it: the links (with their frames in its frame) and the
-// moving joints that leave them (with the frame of the link they leave from).
+bool is_moving(const urdf::Joint& joint) {
+  return joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
+         joint.type == urdf::Joint::PRISMATIC;
+}
+bool is_free(const urdf::Joint& joint) {
+  return joint.type == urdf::Joint::FLOATING || joint.type == urdf::Joint::PLANAR;
+}
+const char* type_name(const urdf::Joint& joint) {
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FIXED: return "fixed";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    default: return "of unknown type";
+  }
+}
+
+Vector3 axis_of(const urdf::Joint& joint) { return Vector3(joint.axis.x, joint.axis.y, joint.axis.z); }
+
+// A joint's position limits and velocity bound as the file gives them (continuous joints have no
+// position limits; a velocity of 0, common in files, means none given).
+JointLimits limits_of(const urdf::Joint& joint) {
+  JointLimits limits;
+  if (!joint.limits) return limits;
+  if (joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::PRISMATIC) {
+    limits.lower = joint.limits->lower;
+    limits.upper = joint.limits->upper;
+  }
+  if (joint.limits->velocity > 0) limits.velocity = joint.limits->velocity;
+  return limits;
+}
+
+// The frame of a joint's child link in its parent link's frame with the joint held at `value`.
+Placement child_frame(const urdf::Joint& joint, double value) {
+  Placement motion;
+  const Vector3 axis = axis_of(joint);
+  if (axis.norm() > 0 && axis.allFinite()) {
+    if (joint.type == urdf::Joint::PRISMATIC) motion.translation = value * axis.normalized();
+    else if (is_moving(joint)) motion.rotation = Eigen::AngleAxisd(value, axis.normalized()).toRotationMatrix();
+  }
+  return placement_of(joint.parent_to_joint_origin_transform) * motion;
+}
+
+// The chain chosen in the tree of joints, and the value every other joint is held at.
+struct ChainPlan {
+  const urdf::Link* base = nullptr;
+  std::vector<const urdf::Joint*> chain;  // base to tip
+  std::map<std::string, double> held;     // every joint off the chain that is not fixed
+  std::vector<LockedJoint> locked;        // the same, for the report
+  bool on_chain(const urdf::Joint& joint) const { return std::find(chain.begin(), chain.end(), &joint) != chain.end(); }
+  double value(const urdf::Joint& joint) const {
+    const auto it = held.find(joint.name);
+    return it == held.end() ? 0 : it->second;
+  }
+};
+
+std::string names_list(const std::vector<std::string>& names) {
+  constexpr std::size_t kShown = 12;
+  if (names.size() <= kShown) return fmt::format("{}", fmt::join(names, ", "));
+  return fmt::format("{}, ... ({} in all)", fmt::join(names.begin(), names.begin() + kShown, ", "), names.size());
+}
+
+std::vector<std::string> link_names(const urdf::ModelInterface& model) {
+  std::vector<std::string> names;
+  for (const auto& entry : model.links_) names.push_back(entry.first);
+  return names;
+}
+
+const urdf::Link& named_link(const urdf::ModelInterface& model, const XmlIndex& xml, const std::string& name,
+                             const char* option) {
+  const urdf::LinkConstSharedPtr link = model.getLink(name);
+  if (!link)
+    throw InputError(fmt::format("{}: {} '{}': no link of that name; links: {}", xml.source, option, name,
+                                 names_list(link_names(model))));
+  return *link;
+}
+
+// The links that move with `link` when every joint below it except `crossing` ones is a boundary:
+// used to find where a tree's branches leave and which links end it.
+struct Branching {
+  std::vector<const urdf::Joint*> moving;  // the joints that leave the body
+};
+template <class Crosses>
+void moving_joints_of_body(const urdf::ModelInterface& model, const urdf::Link& link, const Crosses& crosses,
+                           std::vector<const urdf::Joint*>& moving) {
+  for (const auto& joint : link.child_joints) {
+    if (crosses(*joint)) moving_joints_of_body(model, *model.getLink(joint->child_link_name), crosses, moving);
+    else moving.push_back(joint.get());
+  }
+}
+
+// The links where the tree below `joint` ends: the candidates for --tip.
+template <class Crosses>
+void leaf_links(const urdf::ModelInterface& model, const urdf::Joint& joint, const Crosses& crosses,
+                std::vector<std::string>& leaves) {
+  std::vector<const urdf::Joint*> below;
+  moving_joints_of_body(model, *model.getLink(joint.child_link_name), crosses, below);
+  if (below.empty()) leaves.push_back(joint.child_link_name);
+  for (const urdf::Joint* next : below) leaf_links(model, *next, crosses, leaves);
+}
+
+[[noreturn]] void refuse_tree(const urdf::ModelInterface& model, const XmlIndex& xml, const urdf::Link& body_link,
+                              const std::vector<const urdf::Joint*>& moving, bool body_is_ground,
+                              const std::function<bool(const urdf::Joint&)>& crosses) {
+  std::vector<std::string> candidates;
+  if (!body_is_ground) candidates.push_back(body_link.name);
+  for (const urdf::Joint* joint : moving) leaf_links(model, *joint, crosses, candidates);
+  const std::string example = candidates.front();
+  if (!body_is_ground) candidates.front() += " (the chain up to where the branches leave)";
+  std::vector<std::string> joints, from;
+  for (const urdf::Joint* joint : moving) {
+    joints.push_back(fmt::format("'{}'", joint->name));
+    const std::string parent = fmt::format("'{}'", joint->parent_link_name);
+    if (std::find(from.begin(), from.end(), parent) == from.end()) from.push_back(parent);
+  }
+  const std::string& branch_link = moving.front()->parent_link_name;
+  const std::string where =
+      from.size() == 1 ? fmt::format("link {}", from.front()) : fmt::format("links {}", fmt::join(from, ", "));
+  const std::string fixed_to = branch_link == body_link.name ? "" : fmt::format(" (fixed to '{}')", body_link.name);
+  xml.fail_link(branch_link,
+                fmt::format("the moving joints form a tree: {} leave {}{}; cfw analyses one serial chain: add --tip "
+                            "LINK with LINK one of {}, e.g. --tip {}; the joints off the chain are then locked at 0 or "
+                            "at --lock JOINT=VALUE",
+                            fmt::join(joints, ", "), where, fixed_to, names_list(candidates), example));
+}
+
+ChainPlan plan_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const ChainSelection& selection) {
+  if (!selection.fixed_base)
+    for (const auto& [name, joint] : model.joints_)
+      if (is_free(*joint))
+        xml.fail_joint(name, fmt::format("joint '{}' is {}: cfw analyses fixed-base arms; --fixed-base welds it at "
+                                         "its <origin>", name, type_name(*joint)));
+  ChainPlan plan;
+  plan.base = selection.base.empty() ? model.getRoot().get() : &named_link(model, xml, selection.base, "--base");
+  std::map<std::string, double> locks;
+  for (const auto& [name, value] : selection.locks) {
+    const urdf::JointConstSharedPtr joint = model.getJoint(name);
+    if (!joint) {
+      std::vector<std::string> moving;
+      for (const auto& entry : model.joints_)
+        if (is_moving(*entry.second)) moving.push_back(entry.first);
+      throw InputError(fmt::format("{}: --lock {}={}: no joint of that name; moving joints: {}", xml.source, name,
+                                   value, names_list(moving)));
+    }
+    if (!is_moving(*joint))
+      xml.fail_joint(name, fmt::format("--lock {}={}: joint '{}' is {}: only revolute, continuous and prismatic joints "
+                                       "are locked", name, value, name, type_name(*joint)));
+    if (!locks.emplace(name, value).second)
+      throw InputError(fmt::format("{}: --lock {}: given more than once", xml.source, name));
+    const JointLimits limits = limits_of(*joint);
+    if (!std::isfinite(value) || value < limits.lower || value > limits.upper)
+      xml.fail_joint(name, fmt::format("--lock {}={}: outside the joint's limits [{}, {}]", name, value, limits.lower,
+                                       limits.upper));
+  }
+  const auto locked = [&](const urdf::Joint& joint) { return locks.count(joint.name) > 0; };
+  // Fixed, locked, and (with --fixed-base) floating and planar joints join two links into one body.
+  const std::function<bool(const urdf::Joint&)> crosses = [&](const urdf::Joint& joint) {
+    return joint.type == urdf::Joint::FIXED || locked(joint) || (selection.fixed_base && is_free(joint));
+  };
+
+  if (!selection.tip.empty()) {
+    const urdf::Link* at = &named_link(model, xml, selection.tip, "--tip");
+    std::vector<const urdf::Joint*> path;
+    while (at != plan.base) {
+      if (!at->parent_joint)
+        throw InputError(fmt::format("{}: --tip '{}' is not below --base '{}'", xml.source, selection.tip, plan.base->name));
+      path.push_back(at->parent_joint.get());
+      at = model.getLink(at->parent_joint->parent_link_name).get();
+    }
+    std::reverse(path.begin(), path.end());
+    for (const urdf::Joint* joint : path) {
+      if (locked(*joint))
+        xml.fail_joint(joint->name, fmt::format("--lock {}: joint '{}' is on the chain from '{}' to '{}'; only joints "
+                                                "off the chain are locked", joint->name, joint->name, plan.base->name,
+                                                selection.tip));
+      if (is_moving(*joint)) plan.chain.push_back(joint);
+    }
+  } else {
+    const urdf::Link* body = plan.base;
+    for (bool ground = true;; ground = false) {
+      std::vector<const urdf::Joint*> moving;
+      moving_joints_of_body(model, *body, crosses, moving);
+      if (moving.empty()) break;
+      if (moving.size() > 1) refuse_tree(model, xml, *body, moving, ground, crosses);
+      plan.chain.push_back(moving.front());
+      body = model.getLink(moving.front()->child_link_name).get();
+    }
+  }
+
+  // Every other joint is held: at its --lock value, following its leader, or at 0 clamped into its limits.
+  std::vector<const urdf::Joint*> mimics;
+  for (const auto& [name, joint] : model.joints_) {
+    if (plan.on_chain(*joint) || joint->type == urdf::Joint::FIXED) continue;
+    if (is_free(*joint)) {
+      plan.held[name] = 0;
+      plan.locked.push_back({name, 0, "--fixed-base: welded at its origin"});
+    } else if (locked(*joint)) {
+      plan.held[name] = locks.at(name);
+      plan.locked.push_back({name, locks.at(name), "--lock"});
+    } else if (joint->mimic) {
+      mimics.push_back(joint.get());
+    } else {
+      const JointLimits limits = limits_of(*joint);
+      plan.held[name] = std::clamp(0.0, limits.lower, std::max(limits.lower, limits.upper));
+      plan.locked.push_back({name, plan.held[name], "default: 0 clamped into its limits"});
+    }
+  }
+  for (const urdf::Joint* joint : mimics) {
+    const urdf::JointMimic& mimic = *joint->mimic;
+    const urdf::JointConstSharedPtr leader = model.getJoint(mimic.joint_name);
+    if (!leader || !plan.held.count(leader->name) || leader->mimic)
+      xml.fail_joint(joint->name, fmt::format("joint '{}' (off the chain) mimics '{}', which is {}: lock it with --lock "
+                                              "{}=VALUE", joint->name, mimic.joint_name,
+                                              !leader ? "not in the file" : leader->mimic ? "a mimic joint itself"
+                                                                                          : "on the chain",
+                                              joint->name));
+    const double value = mimic.multiplier * plan.held.at(leader->name) + mimic.offset;
+    plan.held[joint->name] = value;
+    plan.locked.push_back({joint->name, value, fmt::format("mimics '{}'", leader->name)});
+  }
+  std::sort(plan.locked.begin(), plan.locked.end(), [&](const LockedJoint& a, const LockedJoint& b) {
+    const auto line = [&](const std::string& joint) { return xml.joint_line.count(joint) ? xml.joint_line.at(joint) : 0; };
+    return line(a.name) < line(b.name);
+  });
+  return plan;
+}
+
+// A link and everything that moves with it once the joints off the chain are held: the links (with
+// their frames in its frame) and the chain joint that leaves them, if any.
 struct RigidBody {
   std::vector<std::pair<const urdf::Link*, Placement>> links;
   std::vector<std::pair<const urdf::Joint*, Placement>> moving_joints;
 };
 
-void collect_rigid_body(const urdf::ModelInterface& model, const urdf::Link& link, const Placement& frame,
-                        RigidBody& body) {
+void collect_rigid_body(const urdf::ModelInterface& model, const ChainPlan& plan, const urdf::Link& link,
+                        const Placement& frame, RigidBody& body) {
   body.links.emplace_back(&link, frame);
   for (const auto& joint : link.child_joints) {
-    if (joint->type == urdf::Joint::FIXED)
-      collect_rigid_body(model, *model.getLink(joint->child_link_name),
-                         frame * placement_of(joint->parent_to_joint_origin_transform), body);
-    else
+    if (plan.on_chain(*joint))
       body.moving_joints.emplace_back(joint.get(), frame);
+    else
+      collect_rigid_body(model, plan, *model.getLink(joint->child_link_name), frame * child_frame(*joint, plan.value(*joint)),
+                         body);
   }
+}
+
+// The base link's frame in the root's, through the joints above it as held.
+Placement base_in_root(const urdf::ModelInterface& model, const ChainPlan& plan) {
+  Placement frame;
+  for (const urdf::Link* at = plan.base; at->parent_joint; at = model.getLink(at->parent_joint->parent_link_name).get())
+    frame = child_frame(*at->parent_joint, plan.value(*at->parent_joint)) * frame;
+  return frame;
 }
 
 JointType joint_type(const urdf::Joint& joint, const XmlIndex& xml) {
@@ -131,16 +369,121 @@ JointType joint_type(const urdf::Joint& joint, const XmlIndex& xml) {
     case urdf::Joint::CONTINUOUS: return JointType::revolute;
     case urdf::Joint::PRISMATIC: return JointType::prismatic;
     default:
-      xml.fail_joint(joint.name, fmt::format("joint '{}' is {}: cfw handles revolute, continuous, prismatic and fixed joints",
-                                             joint.name, joint.type == urdf::Joint::FLOATING ? "floating"
-                                                         : joint.type == urdf::Joint::PLANAR ? "planar"
-                                                                                             : "of unknown type"));
+      xml.fail_joint(joint.name, fmt::format("joint '{}' is {}: the joints of the chain must be revolute, continuous or "
+                                             "prismatic", joint.name, type_name(joint)));
   }
+}
+
+// The mass of a body: every link's <inertial> in the body's frame, each one checked on its own.
+Parameters10 body_parameters(const RigidBody& body, const XmlIndex& xml, std::vector<std::string>& merged) {
+  Parameters10 parameters = Parameters10::Zero();
+  for (const auto& [part, frame] : body.links) {
+    if (part != body.links.front().first) merged.push_back(part->name);
+    if (!part->inertial) continue;
+    if (!(part->inertial->mass >= 0))
+      xml.fail_link(part->name, fmt::format("link '{}': mass must be non-negative, got {}", part->name, part->inertial->mass));
+    if (part->inertial->mass == 0) continue;
+    const Parameters10 own = inertial_parameters(*part->inertial, frame);
+    if (body.links.size() > 1)
+      if (const Realizability check = check_realizability(own); !check.realizable())
+        xml.fail_link(part->name, fmt::format("link '{}' (merged into '{}') is {}", part->name,
+                                              body.links.front().first->name, check.describe()));
+    parameters += own;
+  }
+  return parameters;
+}
+
+
+// The link frames of the chain carry the tool, the fingers and anything else held: used for the
+// "placeholder inertials" warning, which looks at each moving link's own <inertial>.
+void warn_placeholder_inertials(const std::vector<const urdf::Link*>& moved, Robot& robot) {
+  std::vector<const urdf::Inertial*> inertials;
+  for (const urdf::Link* link : moved)
+    if (link->inertial) inertials.push_back(link->inertial.get());
+  if (inertials.size() < 2 || inertials.size() < moved.size()) return;
+  const urdf::Inertial& first = *inertials.front();
+  const auto same = [&](const urdf::Inertial* i) {
+    return i->ixx == first.ixx && i->iyy == first.iyy && i->izz == first.izz && i->ixy == first.ixy &&
+           i->iyz == first.iyz && i->ixz == first.ixz;
+  };
+  if (!std::all_of(inertials.begin(), inertials.end(), same)) return;
+  robot.warnings.push_back(fmt::format(
+      "{}: every moving link has the same inertia (ixx {} iyy {} izz {}{}): placeholder values, not the robot's; the "
+      "reactions are only as good as the mass data", robot.source, first.ixx, first.iyy, first.izz,
+      std::all_of(inertials.begin(), inertials.end(), [&](const urdf::Inertial* i) { return i->mass == first.mass; })
+          ? fmt::format(", mass {} kg", first.mass)
+          : ""));
+}
+
+// The robot along the planned chain: one cfw link per chain joint, carrying the mass of its body.
+Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const ChainSelection& selection,
+                  const std::string& text) {
+  const ChainPlan plan = plan_chain(model, xml, selection);
+  Robot robot;
+  robot.name = model.getName();
+  robot.source = xml.source;
+  robot.locked = plan.locked;
+  // URDF's gravity is -z in the root frame; the chain's base frame may be turned by held joints.
+  robot.gravity = base_in_root(model, plan).rotation.transpose() * Vector3(0, 0, -9.81);
+  auto origin = std::make_shared<UrdfOrigin>();
+  origin->text = text;
+
+  // The base and what moves with it are the ground: their inertia carries no reaction.
+  RigidBody body;
+  collect_rigid_body(model, plan, *plan.base, Placement{}, body);
+  std::vector<std::string> massless;  // all of them are listed at once
+  std::string first_massless_note;
+  std::vector<const urdf::Link*> moved;
+  for (const urdf::Joint* joint : plan.chain) {
+    const Placement parent_frame = body.moving_joints.front().second;
+    Link link;
+    link.name = joint->child_link_name;
+    link.joint = joint_type(*joint, xml);
+    const Vector3 axis = axis_of(*joint);
+    if (!(axis.norm() > 0) || !axis.allFinite())
+      xml.fail_joint(joint->name, fmt::format("joint '{}' has a zero or non-finite axis", joint->name));
+    // J_i's z is the joint axis; L_i is the URDF child link's frame.
+    const Matrix3 z_to_axis = Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis.normalized()).toRotationMatrix();
+    link.joint_placement = parent_frame * placement_of(joint->parent_to_joint_origin_transform) * Placement{z_to_axis, Vector3::Zero()};
+    link.link_placement = Placement{z_to_axis.transpose(), Vector3::Zero()};
+    link.file_joint = {joint->name, type_name(*joint), axis, limits_of(*joint), {}};
+
+    body = RigidBody{};
+    collect_rigid_body(model, plan, *model.getLink(joint->child_link_name), Placement{}, body);
+    moved.push_back(body.links.front().first);
+    const Parameters10 parameters = body_parameters(body, xml, link.file_joint.merged);
+    const std::string merged_note = link.file_joint.merged.empty() ? "" : fmt::format(" (with the links fixed to it: {})", fmt::join(link.file_joint.merged, ", "));
+    if (!(parameters[0] > 0)) {
+      if (massless.empty()) first_massless_note = merged_note;
+      massless.push_back(link.name);
+    } else {
+      const Realizability check = check_realizability(parameters);
+      if (!check.realizable()) xml.fail_link(link.name, fmt::format("link '{}'{} is {}", link.name, merged_note, check.describe()));
+      const MassProperties props = mass_properties(parameters);
+      link.mass = props.mass;
+      link.com = props.com;
+      link.inertia_com = props.inertia_com;
+    }
+    robot.links.push_back(link);
+    origin->link_names.push_back(link.name);
+    origin->merged.push_back(link.file_joint.merged);
+  }
+  if (massless.size() == 1)
+    xml.fail_link(massless[0], fmt::format("link '{}'{} has no mass: every moving link needs an <inertial>", massless[0],
+                                           first_massless_note));
+  if (massless.size() > 1)
+    xml.fail_link(massless[0], fmt::format("{} of the {} moving links have no mass ({}): every moving link needs an "
+                                           "<inertial>", massless.size(), robot.links.size(), fmt::join(massless, ", ")));
+  if (robot.links.empty())
+    throw InputError(fmt::format("{}: robot '{}' has no revolute, continuous or prismatic joint", xml.source, robot.name));
+  warn_placeholder_inertials(moved, robot);
+  robot.urdf = origin;
+  return robot;
 }
 
 }  // namespace
 
-Robot parse_urdf(const std::string& text, const std::string& source_name) {
+Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection) {
   const XmlIndex xml = index_xml(text, source_name);
   for (const auto& [link, joints] : xml.child_of)
     if (joints.size() > 1)
@@ -161,63 +504,7 @@ Robot parse_urdf(const std::string& text, const std::string& source_name) {
     }
   }
   const urdf::ModelInterfaceSharedPtr model = parse_model(text, source_name);
-
-  Robot robot;
-  robot.name = model->getName();
-  robot.source = source_name;
-  auto origin = std::make_shared<UrdfOrigin>();
-  origin->text = text;
-
-  // The root and what is fixed to it are the ground: their inertia carries no reaction.
-  RigidBody body;
-  collect_rigid_body(*model, *model->getRoot(), Placement{}, body);
-  std::string parent_name = model->getRoot()->name;
-  while (!body.moving_joints.empty()) {
-    if (body.moving_joints.size() > 1)
-      xml.fail_link(parent_name, fmt::format("the body of link '{}' has {} moving joints ('{}', '{}'{}): a tree; cfw "
-                                             "handles serial chains only", parent_name, body.moving_joints.size(),
-                                             body.moving_joints[0].first->name, body.moving_joints[1].first->name,
-                                             body.moving_joints.size() > 2 ? ", ..." : ""));
-    const auto [joint, parent_frame] = body.moving_joints.front();
-    Link link;
-    link.name = joint->child_link_name;
-    link.joint = joint_type(*joint, xml);
-    const Vector3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
-    if (!(axis.norm() > 0) || !axis.allFinite())
-      xml.fail_joint(joint->name, fmt::format("joint '{}' has a zero or non-finite axis", joint->name));
-    // J_i's z is the joint axis; L_i is the URDF child link's frame.
-    const Matrix3 z_to_axis = Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis.normalized()).toRotationMatrix();
-    link.joint_placement = parent_frame * placement_of(joint->parent_to_joint_origin_transform) * Placement{z_to_axis, Vector3::Zero()};
-    link.link_placement = Placement{z_to_axis.transpose(), Vector3::Zero()};
-
-    body = RigidBody{};
-    collect_rigid_body(*model, *model->getLink(joint->child_link_name), Placement{}, body);
-    Parameters10 parameters = Parameters10::Zero();
-    std::vector<std::string> merged;
-    for (const auto& [part, frame] : body.links) {
-      if (part != body.links.front().first) merged.push_back(part->name);
-      if (!part->inertial) continue;
-      if (!(part->inertial->mass >= 0))
-        xml.fail_link(part->name, fmt::format("link '{}': mass must be non-negative, got {}", part->name, part->inertial->mass));
-      parameters += inertial_parameters(*part->inertial, frame);
-    }
-    const std::string merged_note = merged.empty() ? "" : fmt::format(" (with the links fixed to it: {})", fmt::join(merged, ", "));
-    if (!(parameters[0] > 0)) xml.fail_link(link.name, fmt::format("link '{}'{} has no mass: every moving link needs an <inertial>", link.name, merged_note));
-    const Realizability check = check_realizability(parameters);
-    if (!check.realizable()) xml.fail_link(link.name, fmt::format("link '{}'{} is {}", link.name, merged_note, check.describe()));
-    const MassProperties props = mass_properties(parameters);
-    link.mass = props.mass;
-    link.com = props.com;
-    link.inertia_com = props.inertia_com;
-    robot.links.push_back(link);
-    origin->link_names.push_back(link.name);
-    origin->merged.push_back(merged);
-    parent_name = link.name;
-  }
-  if (robot.links.empty())
-    throw InputError(fmt::format("{}: robot '{}' has no revolute, continuous or prismatic joint", source_name, robot.name));
-  robot.urdf = origin;
-  return robot;
+  return build_chain(*model, xml, selection, text);
 }
 
 namespace {

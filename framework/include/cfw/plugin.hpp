@@ -32,7 +32,7 @@ namespace cfw {
 // joint placements (URDF, modified DH).
 // Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time
 // limit, fault and best-point members, SolverSummary::working_set_rows.
-inline constexpr std::uint32_t kPluginApiVersion = 3;
+inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };
 std::string to_string(PluginKind kind);

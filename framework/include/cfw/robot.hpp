@@ -12,6 +12,7 @@
 
 #include <cfw/types.hpp>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,9 +40,33 @@ struct DhParameters {
                                               // (revolute) is the offset added to q_i
 };
 
+// What the robot file says about the joint that moves a link: shown in the joint table, and the
+// limits the trajectory is checked against (none in the native YAML format).
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();  // rad or m
+  double upper = std::numeric_limits<double>::infinity();
+  double velocity = std::numeric_limits<double>::infinity();  // rad/s or m/s, a bound on |qd|
+  bool bounded() const { return lower > -std::numeric_limits<double>::infinity() && upper < std::numeric_limits<double>::infinity(); }
+};
+struct FileJoint {
+  std::string name;                   // the joint's name in the file (empty for the native format)
+  std::string type;                   // as the file says: revolute, continuous, prismatic, hinge, slide
+  Vector3 axis = Vector3::UnitZ();    // in the frame of the link it leaves
+  JointLimits limits;
+  std::vector<std::string> merged;    // links of the file fixed or locked to the moved link
+};
+
+// A joint of the chain that follows another (URDF <mimic>): q = multiplier * q_leader + offset.
+struct Mimic {
+  Index leader = 0;  // index of the leading link in Robot::links (always an earlier or later chain link)
+  double multiplier = 1, offset = 0;
+};
+
 struct Link {
   std::string name;
   JointType joint = JointType::revolute;
+  FileJoint file_joint;
+  std::optional<Mimic> mimic;
   Placement joint_placement;       // J_i in L_{i-1}
   Placement link_placement;        // L_i in J_i moved by q_i
   std::optional<DhParameters> dh;  // when the link was described by DH parameters
@@ -55,12 +80,21 @@ void set_dh_parameters(Link& link, const DhParameters& dh);
 
 struct UrdfOrigin;
 
+// A joint of the file off the chosen chain, held at a value (--lock JOINT=VALUE, or the default).
+struct LockedJoint {
+  std::string name;
+  double value = 0;     // rad or m
+  std::string reason;   // "--lock", "default 0 clamped into its limits", "mimics 'j'", "--fixed-base"
+};
+
 struct Robot {
   std::string name;
   std::string source;  // file it was read from, or "<built-in>"
   Vector3 gravity{0, 0, -9.81};  // in the base frame
   std::vector<Link> links;
   std::shared_ptr<const UrdfOrigin> urdf;  // set when read from URDF (cfw/urdf.hpp)
+  std::vector<LockedJoint> locked;         // joints of the file off the chain, in file order
+  std::vector<std::string> warnings;       // what the loader accepted but the user should know
 
   Index joint_count() const { return static_cast<Index>(links.size()); }
   // The ten inertial parameters of every link stacked (see types.hpp for their order).
@@ -94,9 +128,18 @@ struct Realizability {
 };
 Realizability check_realizability(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
 
-// Reads a robot file: URDF (.urdf) or the native YAML format (documented in README.md). Throws
-// InputError naming file, line, field.
-Robot load_robot(const std::string& path);
+// Which serial chain of a robot file whose joints form a tree (URDF, MJCF): --base, --tip, --lock,
+// --fixed-base. Empty: the file's root, and the one chain its moving joints form.
+struct ChainSelection {
+  std::string base, tip;                              // link (MJCF: body) names
+  std::vector<std::pair<std::string, double>> locks;  // joint name, value (rad or m)
+  bool fixed_base = false;                            // weld floating and planar joints at their origin
+  bool empty() const { return base.empty() && tip.empty() && locks.empty() && !fixed_base; }
+};
+
+// Reads a robot file: URDF (.urdf), MJCF (.xml, <mujoco>) or the native YAML format (documented in
+// README.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
+Robot load_robot(const std::string& path, const ChainSelection& selection = {});
 Robot parse_robot(const std::string& text, const std::string& source_name);
 // The paper's PUMA 560 (data/robots/puma560.yaml, embedded at build time).
 Robot default_robot();

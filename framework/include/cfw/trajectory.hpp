@@ -1,6 +1,7 @@
 // Joint trajectories sampled at the instants where reactions are evaluated.
 #pragma once
 
+#include <cfw/robot.hpp>
 #include <cfw/types.hpp>
 
 #include <string>
@@ -46,6 +47,15 @@ struct CycloidalJoint {
 Trajectory cycloidal_trajectory(const std::vector<CycloidalJoint>& joints, Index samples);
 // The default: every joint 0 -> 180 deg in T = 10 s, 1001 samples.
 Trajectory default_trajectory(Index joints);
+// The default for `robot`: the same, except that a joint whose position limits do not hold that
+// travel starts at 0 clamped into its limits and moves pi (rad or m) toward its farther limit,
+// stopping at the limit (README "Trajectory"). A robot without limits gets default_trajectory(n).
+Trajectory default_trajectory(const Robot& robot);
+
+// The trajectory against the robot file's joint limits: for each joint whose position leaves its
+// limits, or whose |velocity| exceeds its bound, one line naming the joint, the first such sample
+// and its value. Empty when the trajectory keeps every limit.
+std::vector<std::string> joint_limit_violations(const Robot& robot, const Trajectory& trajectory);
 
 // Quintic point to point: theta(t) = theta0 + (thetaT - theta0)(10 s^3 - 15 s^4 + 6 s^5), s = t/T,
 // the lowest-degree polynomial with zero velocity and acceleration at both ends.
@@ -80,7 +90,8 @@ void smooth_by_spline(const Vector& time, const Matrix& q, const Vector& noise, 
 
 // A trajectory file: YAML (.yaml/.yml: cycloidal, quintic, via points, or a CSV file to smooth;
 // see README.md) or CSV (time,q1..qn or time,q1..qn,qd1..qdn,qdd1..qddn). Angles of revolute
-// joints are in radians in CSV files. Throws InputError naming the file, line and field.
-Trajectory load_trajectory(const std::string& path, Index joints);
+// joints are in radians in CSV files. A CSV header (first line, starting with `time`) may name the
+// columns by `joint_names` instead, in any order. Throws InputError naming the file, line and field.
+Trajectory load_trajectory(const std::string& path, Index joints, const std::vector<std::string>& joint_names = {});
 
 }  // namespace cfw

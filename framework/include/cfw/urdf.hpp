@@ -1,5 +1,6 @@
-// URDF robots (read with urdfdom): any serial chain of revolute, continuous and prismatic joints.
-// Fixed joints are merged into their parent link; trees and closed loops are refused.
+// URDF robots (read with urdfdom): a serial chain of revolute, continuous and prismatic joints,
+// chosen in a tree with --tip/--base. Fixed and locked joints are merged into their parent link;
+// closed loops are refused.
 #pragma once
 
 #include <cfw/robot.hpp>
@@ -16,8 +17,10 @@ struct UrdfOrigin {
   std::vector<std::vector<std::string>> merged;  // per cfw link: URDF links fixed to it
 };
 
-// Throws InputError naming the file, the line and the URDF link or joint.
-Robot parse_urdf(const std::string& text, const std::string& source_name);
+// Throws InputError naming the file, the line and the URDF link or joint. In a tree of joints,
+// `selection` picks the chain (see ChainSelection); the joints off it are held and their links
+// merged into the chain link they hang from.
+Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection = {});
 
 // The robot as URDF. For a robot read from URDF: its own file with only <inertial> elements
 // changed (each moving link gets the link's mass properties; the links merged into it lose

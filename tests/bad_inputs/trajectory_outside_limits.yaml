@@ -1,0 +1,2 @@
+type: cycloidal
+end: 90
