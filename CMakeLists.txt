@@ -32,6 +32,13 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # URDF import: urdfdom parses, TinyXML (urdfdom's own XML library) gives line numbers and writes back.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+# MJCF import: MuJoCo's own compiler (Debian libmujoco-dev; its CMake package names a missing
+# libqhull_r include directory, so the header and library are found directly).
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(cfw_mujoco INTERFACE)
+target_include_directories(cfw_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(cfw_mujoco INTERFACE ${MUJOCO_LIBRARY})
 # SuiteSparse (Debian ships no CMake or pkg-config files for it): CHOLMOD for the certificate.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)

@@ -11,6 +11,7 @@ add_library(cfw SHARED
   src/robot.cpp
   src/robot_file.cpp
   src/urdf.cpp
+  src/mjcf.cpp
   src/yaml_fields.cpp
   src/trajectory.cpp
   src/task_set.cpp
@@ -32,7 +33,7 @@ target_include_directories(cfw PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cfw PUBLIC Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp Boost::boost
-  PkgConfig::URDFDOM PkgConfig::TINYXML $<BUILD_INTERFACE:cfw_cholmod> ${CMAKE_DL_LIBS})
+  PkgConfig::URDFDOM PkgConfig::TINYXML $<BUILD_INTERFACE:cfw_mujoco> $<BUILD_INTERFACE:cfw_cholmod> ${CMAKE_DL_LIBS})
 target_compile_definitions(cfw PRIVATE BOOST_DLL_USE_STD_FS)
 set_target_properties(cfw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # Install rules and the CMake package (find_package(cfw)): cmake/CfwPackage.cmake.

@@ -207,9 +207,6 @@ TEST_CASE("urdf: trees, loops, unsupported joints and unphysical links are refus
 )"), "triangle.urdf"),
                        doctest::Contains("triangle.urdf:5: link 'a' is not realizable: principal moments violate the triangle inequality"),
                        InputError);
-  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/><mimic joint="j1"/></joint>
-  <link name="b">)" + kMovingLink + "</link>\n"), "mimic.urdf"),
-                       doctest::Contains("mimic.urdf:6: joint 'j2' mimics joint 'j1'"), InputError);
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text("  <link name=\"base\">\n  <joint>\n"), "broken.urdf"),
                        doctest::Contains("broken.urdf:"), InputError);
   CHECK_THROWS_WITH_AS(parse_urdf("<robots/>", "root.urdf"), "root.urdf: expected a URDF <robot> element at the top", InputError);
@@ -372,4 +369,160 @@ TEST_CASE("urdf: --base, --tip and --lock name what they refer to") {
   CHECK(upper.locked.front().name == "joint1");
   CHECK(upper.locked[1].name == "joint2");
   CHECK(upper.locked[1].value == 1.0);
+}
+
+TEST_CASE("urdf: the files people have: xacro, empty, nameless, missing and placeholder inertials, merged parts, mimic, floating base") {
+  const std::string arm = R"(  <link name="base"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+  <link name="a">)" + kMovingLink + "</link>\n";
+  CHECK_THROWS_WITH_AS(parse_urdf(" \n\t\n", "empty.urdf"), "empty.urdf: empty file: expected a URDF <robot> element", InputError);
+  CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"r\">\n"
+                                  "  <xacro:include filename=\"arm.xacro\"/>\n</robot>\n", "arm.urdf.xacro"),
+                       "arm.urdf.xacro:3: a xacro file (<xacro:...): expand it with xacro first (xacro FILE > robot.urdf)",
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_urdf("<robot xmlns:xacro=\"x\" name=\"r\">\n<link name=\"${prefix}base\"/></robot>", "p.urdf"),
+                       doctest::Contains("p.urdf:2: a xacro file (${...): expand it with xacro first"), InputError);
+  // xacro's own output keeps the namespace declaration (kinova.urdf does): that alone is fine.
+  CHECK_NOTHROW(parse_urdf("<robot xmlns:xacro=\"x\" name=\"r\">\n" + arm + "</robot>", "expanded.urdf"));
+  CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<robot>\n" + arm + "</robot>\n", "nameless.urdf"),
+                       "nameless.urdf:2: the <robot> element has no name attribute: URDF requires one, e.g. <robot name=\"arm\">",
+                       InputError);
+  // Every moving link without mass, all at once (ROS-Industrial files lack every inertial).
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(R"(  <link name="base"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/></joint>
+  <link name="a"/>
+  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <link name="b">)" + kMovingLink + R"(</link>
+  <joint name="j3" type="continuous"><parent link="b"/><child link="c"/></joint>
+  <link name="c"/>
+)"), "bare.urdf"),
+                       "bare.urdf:5: 2 of the 3 moving links have no mass (a, c): every moving link needs an <inertial>",
+                       InputError);
+  // Identical inertias on every moving link: loaded, with a warning.
+  const Robot placeholder = parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <link name="b">)" + kMovingLink + "</link>\n"), "kr.urdf");
+  REQUIRE(placeholder.warnings.size() == 1);
+  CHECK(placeholder.warnings[0] == "kr.urdf: every moving link has the same inertia (ixx 0.1 iyy 0.1 izz 0.1, mass 1 kg): "
+                                   "placeholder values, not the robot's; the reactions are only as good as the mass data");
+  CHECK(parse_urdf(urdf_text(arm), "one.urdf").warnings.empty());
+  // A merged link is checked on its own: the sum with its parent would pass.
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="motor" type="fixed"><parent link="a"/><child link="m"/></joint>
+  <link name="m"><inertial><mass value="0.1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.003"/></inertial></link>
+)"), "talos.urdf"),
+                       doctest::Contains("talos.urdf:7: link 'm' (merged into 'a') is not realizable: principal moments "
+                                         "violate the triangle inequality"), InputError);
+  // A mimic joint of the chain follows its leader in q, qd and qdd.
+  const Robot mimic = parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/><origin xyz="0.2 0 0"/><mimic joint="j1" multiplier="-2" offset="0.1"/></joint>
+  <link name="b"><inertial><mass value="0.5"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.2"/></inertial></link>
+)"), "mimic.urdf");
+  REQUIRE(mimic.links[1].mimic);
+  CHECK(mimic.links[1].mimic->leader == 0);
+  Trajectory states = test::random_states(2, 5, 4);
+  follow_mimic_joints(mimic, states);
+  CHECK((states.q.col(1) - (-2 * states.q.col(0).array() + 0.1).matrix()).norm() < 1e-15);
+  CHECK((states.qd.col(1) + 2 * states.qd.col(0)).norm() < 1e-15);
+  CHECK((states.qdd.col(1) + 2 * states.qdd.col(0)).norm() < 1e-15);
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/><mimic joint="j9"/></joint>
+  <link name="b">)" + kMovingLink + "</link>\n"), "lost.urdf"),
+                       doctest::Contains("lost.urdf:6: joint 'j2' on the chain mimics 'j9', which is not on the chain"), InputError);
+  // A floating root is welded with --fixed-base: the same as a fixed joint there.
+  const std::string flying = R"(  <link name="world"/>
+  <joint name="fly" type="floating"><parent link="world"/><child link="base"/><origin xyz="1 2 3" rpy="0.1 0.2 0.3"/></joint>
+)" + arm;
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(flying), "fly.urdf"),
+                       doctest::Contains("fly.urdf:4: joint 'fly' is floating: cfw analyses fixed-base arms; --fixed-base welds it"),
+                       InputError);
+  ChainSelection weld;
+  weld.fixed_base = true;
+  const Robot welded = parse_urdf(urdf_text(flying), "fly.urdf", weld);
+  std::string bolted = flying;
+  replace_once(bolted, "type=\"floating\"", "type=\"fixed\"");
+  check_same_reactions(welded, parse_urdf(urdf_text(bolted), "bolted.urdf"), true);
+  REQUIRE(welded.locked.size() == 1);
+  CHECK(welded.locked[0].reason == "--fixed-base: welded at its origin");
+}
+
+TEST_CASE("mjcf: the PUMA as MJCF, compiled by MuJoCo, gives the YAML's and the URDF's reactions") {
+  const Robot native = load_robot(test::source_path("data/robots/puma560.yaml"));
+  const Robot urdf = load_robot(test::source_path("data/robots/puma560.urdf"));
+  const Robot mjcf = load_robot(test::source_path("data/robots/puma560.xml"));
+  REQUIRE(mjcf.joint_count() == 6);
+  CHECK(mjcf.name == "PUMA 560 (MJCF)");
+  CHECK(mjcf.source == test::source_path("data/robots/puma560.xml"));
+  CHECK(mjcf.links[3].file_joint.name == "joint4");
+  CHECK(mjcf.links[3].file_joint.type == "hinge");
+  CHECK(mjcf.gravity == Vector3(0, 0, -9.81));
+  check_same_reactions(native, mjcf, true);
+  check_same_reactions(urdf, mjcf, true);
+  const RmsTable a = rms_table(reaction_history(native, default_trajectory(6)));
+  const RmsTable b = rms_table(reaction_history(mjcf, default_trajectory(mjcf)));
+  CHECK(test::relative_difference(a.force, b.force) < 1e-12);
+  CHECK(test::relative_difference(a.moment, b.moment) < 1e-12);
+  // --urdf-out for an MJCF robot: a URDF written from the placements, read back to the same arm.
+  check_same_reactions(mjcf, parse_urdf(to_urdf(mjcf), "written.urdf"), true);
+}
+
+TEST_CASE("mjcf: joints, anchors, ranges, gravity and the joints cfw cannot take") {
+  const auto dir = test::fresh_directory("mjcf");
+  const auto write = [&](const std::string& name, const std::string& body, const std::string& option = "") {
+    test::write_file(dir / name, "<mujoco model=\"m\"><compiler angle=\"radian\"/>" + option + "<worldbody>" + body +
+                                     "</worldbody></mujoco>\n");
+    return (dir / name).string();
+  };
+  const std::string inertial = R"(<inertial pos="0.1 0.02 0.3" quat="0.9 0.1 0.3 0.2" mass="2" diaginertia="0.03 0.04 0.05"/>)";
+  // A hinge with an anchor off the body origin and a reference angle, then a limited slide: the
+  // same arm written as URDF by hand (joint origins at the anchors).
+  const std::string arm = write("arm.xml", R"(<body name="a" pos="0 0 0.5" quat="0.9 0 0.3 0"><joint name="h" type="hinge" axis="0 1 1" pos="0.1 0 0" ref="0.4" limited="true" range="-1 2"/>)" +
+                                               inertial + R"(<body name="b" pos="0.3 0 0"><joint name="s" type="slide" axis="1 0 0" limited="true" range="0 0.2"/>)" +
+                                               inertial + "</body></body>", R"(<option gravity="0 -9.81 -1"/>)");
+  const Robot robot = load_robot(arm);
+  REQUIRE(robot.joint_count() == 2);
+  CHECK(robot.gravity == Vector3(0, -9.81, -1));
+  CHECK(robot.links[0].file_joint.limits.lower == -1);
+  CHECK(robot.links[0].file_joint.limits.upper == 2);
+  CHECK(robot.links[1].file_joint.type == "slide");
+  CHECK(robot.links[1].joint == JointType::prismatic);
+  CHECK(robot.links[1].file_joint.limits.upper == 0.2);
+  // MuJoCo: the body turns about the anchor by q - ref. Check one pose by forward kinematics of
+  // the COM of body a against the definition.
+  {
+    const double q = 0.7;
+    const Eigen::Quaterniond body(0.9, 0, 0.3, 0), inertia(0.9, 0.1, 0.3, 0.2);
+    const Vector3 anchor(0.1, 0, 0), axis = Vector3(0, 1, 1).normalized();
+    const Matrix3 r = body.normalized().toRotationMatrix();
+    const Matrix3 turn = Eigen::AngleAxisd(q - 0.4, axis).toRotationMatrix();
+    const Vector3 com_world = Vector3(0, 0, 0.5) + r * (anchor + turn * (Vector3(0.1, 0.02, 0.3) - anchor));
+    // The same from cfw's link placements.
+    const Link& link = robot.links[0];
+    const Placement frame = link.joint_placement * Placement{Eigen::AngleAxisd(q, Vector3::UnitZ()).toRotationMatrix(), Vector3::Zero()} *
+                            link.link_placement;
+    CHECK((frame * link.com - com_world).norm() < 1e-14);
+    CHECK(std::abs(link.mass - 2) < 1e-15);
+    const Matrix3 expected = frame.rotation.transpose() * r * turn * inertia.normalized().toRotationMatrix() *
+                             Vector3(0.03, 0.04, 0.05).asDiagonal() * inertia.normalized().toRotationMatrix().transpose() *
+                             turn.transpose() * r.transpose() * frame.rotation;
+    CHECK((link.inertia_com - expected).norm() < 1e-14);
+  }
+  CHECK_THROWS_WITH_AS(load_robot(write("two.xml", R"(<body name="a"><joint name="x" axis="1 0 0"/><joint name="y" axis="0 1 0"/>)" + inertial + "</body>")),
+                       doctest::Contains("two.xml: body 'a' has 2 joints: cfw needs at most one joint per body"), InputError);
+  CHECK_THROWS_WITH_AS(load_robot(write("bad.xml", "<body name=\"a\"><joint type=\"spiral\"/></body>")),
+                       doctest::Contains("bad.xml: MuJoCo's compiler refused it: "), InputError);
+  // A free root (a mobile or flying base): refused, or welded at its compiled pose with --fixed-base.
+  const std::string flying = write("fly.xml", R"(<body name="base" pos="1 2 3"><freejoint name="float"/>)" + inertial +
+                                                  R"(<body name="a"><joint name="h" axis="0 0 1"/>)" + inertial + "</body></body>");
+  CHECK_THROWS_WITH_AS(load_robot(flying), doctest::Contains("joint 'float' is floating: cfw analyses fixed-base arms; --fixed-base welds it"),
+                       InputError);
+  ChainSelection weld;
+  weld.fixed_base = true;
+  const Robot welded = load_robot(flying, weld);
+  CHECK(welded.joint_count() == 1);
+  CHECK((welded.links[0].joint_placement.translation - Vector3(1, 2, 3)).norm() < 1e-15);
+  // A ball joint on the chain is refused; off the chain (below --tip) it is held at its compiled pose.
+  const std::string ball = write("ball.xml", R"(<body name="a"><joint name="h" axis="0 0 1"/>)" + inertial +
+                                                 R"(<body name="wrist"><joint name="spherical" type="ball"/>)" + inertial + "</body></body>");
+  CHECK_THROWS_WITH_AS(load_robot(ball), doctest::Contains("joint 'spherical' is floating"), InputError);
+  ChainSelection tip;
+  tip.tip = "a";
+  tip.fixed_base = true;
+  CHECK(load_robot(ball, tip).links[0].file_joint.merged == std::vector<std::string>{"wrist"});
 }

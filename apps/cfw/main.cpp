@@ -77,7 +77,7 @@ std::optional<cfw::plot::Options> requested_figures(const PlotOptions& plot) {
 }
 
 void add_input_options(CLI::App& command, InputOptions& input) {
-  command.add_option("--robot", input.robot, "robot file (native YAML or URDF); default: the paper's PUMA 560");
+  command.add_option("--robot", input.robot, "robot file (native YAML, URDF or MJCF); default: the paper's PUMA 560");
   command.add_option("--trajectory", input.trajectory,
                      "trajectory file (.yaml: cycloidal, quintic, via, csv or tasks; or .csv samples); default: "
                      "eq. (28), 1001 samples");
@@ -127,6 +127,7 @@ std::vector<std::string> joint_names(const cfw::Robot& robot) {
 cfw::Trajectory load_trajectory(const InputOptions& input, const cfw::Robot& robot) {
   cfw::Trajectory trajectory = input.trajectory.empty() ? cfw::default_trajectory(robot)
                                                         : cfw::load_trajectory(input.trajectory, robot.joint_count(), joint_names(robot));
+  cfw::follow_mimic_joints(robot, trajectory);
   const std::vector<std::string> violations = cfw::joint_limit_violations(robot, trajectory);
   if (input.strict_limits && !violations.empty())
     throw cfw::InputError(fmt::format("trajectory {} (--strict-limits): {}", trajectory.source, fmt::join(violations, "; ")));

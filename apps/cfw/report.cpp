@@ -91,6 +91,10 @@ std::string robot_text(const Robot& robot) {
                        limit_text(joint.limits.lower), limit_text(joint.limits.upper), limit_text(joint.limits.velocity),
                        joint.merged.empty() ? "-" : fmt::format("{}", fmt::join(joint.merged, ", ")));
   }
+  for (Index i = 0; i < robot.joint_count(); ++i)
+    if (const auto& mimic = robot.links[i].mimic)
+      out += fmt::format("mimic   joint {} = {:.6g} * joint {} + {:.6g} (the trajectory's column {} is ignored)\n", i + 1,
+                         mimic->multiplier, mimic->leader + 1, mimic->offset, i + 1);
   for (const LockedJoint& locked : robot.locked)
     out += fmt::format("locked  {} = {:.6g} ({})\n", locked.name, locked.value, locked.reason);
   return out;
@@ -109,7 +113,11 @@ json robot_json(const Robot& robot) {
                       {"lower", limit_json(joint.limits.lower)},
                       {"upper", limit_json(joint.limits.upper)},
                       {"velocity", limit_json(joint.limits.velocity)},
-                      {"merged_links", joint.merged}});
+                      {"merged_links", joint.merged},
+                      {"mimic", link.mimic ? json{{"leader", link.mimic->leader + 1},
+                                                  {"multiplier", link.mimic->multiplier},
+                                                  {"offset", link.mimic->offset}}
+                                           : json(nullptr)}});
   }
   json locked = json::array();
   for (const LockedJoint& joint : robot.locked)

@@ -2,6 +2,7 @@
 #include "yaml_fields.hpp"
 
 #include <cfw/io.hpp>
+#include <cfw/mjcf.hpp>
 #include <cfw/robot.hpp>
 #include <cfw/urdf.hpp>
 
@@ -87,6 +88,8 @@ Robot parse_robot(const std::string& text, const std::string& source_name) {
 Robot load_robot(const std::string& path, const ChainSelection& selection) {
   const std::string text = read_text_file(path, "robot");
   const bool xml = path.ends_with(".urdf") || (text.find('<') != std::string::npos && text.find_first_not_of(" \t\r\n") == text.find('<'));
+  if (xml && text.find("<mujoco") != std::string::npos && text.find("<robot") == std::string::npos)
+    return load_mjcf(path, selection);
   if (xml) return parse_urdf(text, path, selection);
   if (!selection.empty())
     throw InputError(fmt::format("{}: --base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF tree; a "

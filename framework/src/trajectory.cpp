@@ -169,10 +169,23 @@ Trajectory default_trajectory(const Robot& robot) {
     }
     joints.push_back(joint);
   }
-  if (!within_limits) return default_trajectory(robot.joint_count());
-  Trajectory trajectory = cycloidal_trajectory(joints, 1001);
-  trajectory.source = "<built-in eq. (28) within the joint limits: T = 10 s, 1001 samples>";
+  Trajectory trajectory = default_trajectory(robot.joint_count());
+  if (within_limits) {
+    trajectory = cycloidal_trajectory(joints, 1001);
+    trajectory.source = "<built-in eq. (28) within the joint limits: T = 10 s, 1001 samples>";
+  }
+  follow_mimic_joints(robot, trajectory);
   return trajectory;
+}
+
+void follow_mimic_joints(const Robot& robot, Trajectory& trajectory) {
+  for (Index i = 0; i < robot.joint_count() && i < trajectory.joint_count(); ++i) {
+    const std::optional<Mimic>& mimic = robot.links[i].mimic;
+    if (!mimic) continue;
+    trajectory.q.col(i) = (mimic->multiplier * trajectory.q.col(mimic->leader).array() + mimic->offset).matrix();
+    trajectory.qd.col(i) = mimic->multiplier * trajectory.qd.col(mimic->leader);
+    trajectory.qdd.col(i) = mimic->multiplier * trajectory.qdd.col(mimic->leader);
+  }
 }
 
 std::vector<std::string> joint_limit_violations(const Robot& robot, const Trajectory& trajectory) {

@@ -106,6 +106,31 @@ Parameters10 inertial_parameters(const urdf::Inertial& inertial, const Placement
                          com_frame.rotation * inertia * com_frame.rotation.transpose());
 }
 
+// What urdfdom would report obscurely or not at all: an empty file and an unexpanded xacro file.
+void refuse_unreadable_text(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(fmt::format("{}: empty file: expected a URDF <robot> element", source));
+  // xacro's own output keeps the xmlns:xacro declaration: only its elements and ${...} mean unexpanded.
+  const bool xacro_namespace = text.find("xmlns:xacro") != std::string::npos;
+  for (const char* marker : {"<xacro:", "${"}) {
+    const auto at = text.find(marker);
+    if (at == std::string::npos || (marker[0] == '$' && !xacro_namespace)) continue;
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    throw InputError(fmt::format("{}:{}: a xacro file ({}...): expand it with xacro first (xacro FILE > robot.urdf)",
+                                 source, line, marker));
+  }
+}
+
+// urdfdom says only "No name given for the robot".
+void require_robot_name(const std::string& text, const std::string& source) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  const TiXmlElement* robot = document.RootElement();
+  if (robot != nullptr && (robot->Attribute("name") == nullptr || std::string(robot->Attribute("name")).empty()))
+    throw InputError(fmt::format("{}:{}: the <robot> element has no name attribute: URDF requires one, e.g. <robot "
+                                 "name=\"arm\">", source, robot->Row()));
+}
+
 bool is_moving(const urdf::Joint& joint) {
   return joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
          joint.type == urdf::Joint::PRISMATIC;
@@ -363,7 +388,6 @@ Placement base_in_root(const urdf::ModelInterface& model, const ChainPlan& plan)
 }
 
 JointType joint_type(const urdf::Joint& joint, const XmlIndex& xml) {
-  if (joint.mimic) xml.fail_joint(joint.name, fmt::format("joint '{}' mimics joint '{}': cfw needs independent joints", joint.name, joint.mimic->joint_name));
   switch (joint.type) {
     case urdf::Joint::REVOLUTE:
     case urdf::Joint::CONTINUOUS: return JointType::revolute;
@@ -415,16 +439,32 @@ void warn_placeholder_inertials(const std::vector<const urdf::Link*>& moved, Rob
           : ""));
 }
 
+// A mimic joint of the chain follows its leader, which must be on the chain and lead itself.
+void follow_leaders(const ChainPlan& plan, const XmlIndex& xml, Robot& robot) {
+  for (std::size_t i = 0; i < plan.chain.size(); ++i) {
+    const urdf::Joint& joint = *plan.chain[i];
+    if (!joint.mimic) continue;
+    const auto leader = std::find_if(plan.chain.begin(), plan.chain.end(),
+                                     [&](const urdf::Joint* j) { return j->name == joint.mimic->joint_name; });
+    if (leader == plan.chain.end() || (*leader)->mimic || *leader == &joint)
+      xml.fail_joint(joint.name, fmt::format("joint '{}' on the chain mimics '{}', which is {}: a mimic joint of the "
+                                             "chain follows a leading joint of the same chain", joint.name,
+                                             joint.mimic->joint_name,
+                                             leader == plan.chain.end() ? "not on the chain" : "not a leading joint"));
+    robot.links[i].mimic = Mimic{static_cast<Index>(leader - plan.chain.begin()), joint.mimic->multiplier, joint.mimic->offset};
+  }
+}
+
 // The robot along the planned chain: one cfw link per chain joint, carrying the mass of its body.
 Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const ChainSelection& selection,
-                  const std::string& text) {
+                  const std::string& text, const Vector3& root_gravity) {
   const ChainPlan plan = plan_chain(model, xml, selection);
   Robot robot;
   robot.name = model.getName();
   robot.source = xml.source;
   robot.locked = plan.locked;
-  // URDF's gravity is -z in the root frame; the chain's base frame may be turned by held joints.
-  robot.gravity = base_in_root(model, plan).rotation.transpose() * Vector3(0, 0, -9.81);
+  // Gravity is given in the root frame; the chain's base frame may be turned by held joints.
+  robot.gravity = base_in_root(model, plan).rotation.transpose() * root_gravity;
   auto origin = std::make_shared<UrdfOrigin>();
   origin->text = text;
 
@@ -476,6 +516,7 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
                                            "<inertial>", massless.size(), robot.links.size(), fmt::join(massless, ", ")));
   if (robot.links.empty())
     throw InputError(fmt::format("{}: robot '{}' has no revolute, continuous or prismatic joint", xml.source, robot.name));
+  follow_leaders(plan, xml, robot);
   warn_placeholder_inertials(moved, robot);
   robot.urdf = origin;
   return robot;
@@ -483,8 +524,11 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
 
 }  // namespace
 
-Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection) {
+Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection,
+                 const Vector3& root_gravity) {
+  refuse_unreadable_text(text, source_name);
   const XmlIndex xml = index_xml(text, source_name);
+  require_robot_name(text, source_name);
   for (const auto& [link, joints] : xml.child_of)
     if (joints.size() > 1)
       xml.fail_link(link, fmt::format("link '{}' is the child of joints '{}' and '{}': a closed loop; cfw handles serial "
@@ -504,7 +548,7 @@ Robot parse_urdf(const std::string& text, const std::string& source_name, const 
     }
   }
   const urdf::ModelInterfaceSharedPtr model = parse_model(text, source_name);
-  return build_chain(*model, xml, selection, text);
+  return build_chain(*model, xml, selection, text, root_gravity);
 }
 
 namespace {
@@ -613,5 +657,12 @@ std::string write_urdf(const Robot& robot) {
 }  // namespace
 
 std::string to_urdf(const Robot& robot) { return robot.urdf ? rewrite_inertials(robot) : write_urdf(robot); }
+
+namespace detail {
+std::string urdf_origin(const Placement& placement) {
+  return origin_element(placement.translation, roll_pitch_yaw(placement.rotation));
+}
+std::string urdf_escaped(const std::string& text) { return xml_escaped(text); }
+}  // namespace detail
 
 }  // namespace cfw

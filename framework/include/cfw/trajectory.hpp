@@ -49,8 +49,13 @@ Trajectory cycloidal_trajectory(const std::vector<CycloidalJoint>& joints, Index
 Trajectory default_trajectory(Index joints);
 // The default for `robot`: the same, except that a joint whose position limits do not hold that
 // travel starts at 0 clamped into its limits and moves pi (rad or m) toward its farther limit,
-// stopping at the limit (README "Trajectory"). A robot without limits gets default_trajectory(n).
+// stopping at the limit (README "Trajectory"); mimic joints follow their leaders. A robot without
+// limits or mimic joints gets default_trajectory(n).
 Trajectory default_trajectory(const Robot& robot);
+
+// Sets the columns of every mimic joint of the robot from its leader's: q = multiplier * q_leader +
+// offset, qd and qdd = multiplier times the leader's (whatever the trajectory gave for them).
+void follow_mimic_joints(const Robot& robot, Trajectory& trajectory);
 
 // The trajectory against the robot file's joint limits: for each joint whose position leaves its
 // limits, or whose |velocity| exceeds its bound, one line naming the joint, the first such sample

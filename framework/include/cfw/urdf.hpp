@@ -20,7 +20,9 @@ struct UrdfOrigin {
 // Throws InputError naming the file, the line and the URDF link or joint. In a tree of joints,
 // `selection` picks the chain (see ChainSelection); the joints off it are held and their links
 // merged into the chain link they hang from.
-Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection = {});
+// URDF has no gravity: `root_gravity` is taken in the root link's frame (MJCF gives its own).
+Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection = {},
+                 const Vector3& root_gravity = Vector3(0, 0, -9.81));
 
 // The robot as URDF. For a robot read from URDF: its own file with only <inertial> elements
 // changed (each moving link gets the link's mass properties; the links merged into it lose
