@@ -314,6 +314,8 @@ TEST_CASE("cli: a command other than bench, started by an MPI launcher with 2 pr
                         "divides its work over MPI ranks; run cfw run without mpirun") != std::string::npos);
   }
   CHECK(cfw::test::run_cli("analyze", "OMPI_COMM_WORLD_SIZE=1").exit_code == 0);  // one process runs once
+}
+
 TEST_CASE("cli: a URDF tree with --tip: the joint table, the locked joints and the limit warnings in text and JSON") {
   const fs::path dir = test::fresh_directory("cli_tree");
   const std::string bravo = quoted(fs::path(test::source_path("tests/data/example-robot-data/bravo7_gripper.urdf")));

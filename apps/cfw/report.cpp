@@ -91,6 +91,8 @@ json plugins_json(const std::vector<PluginEntry>& plugins) {
                     {"file", printable(p.file)},
                     {"sha256", p.sha256}});
   return list;
+}
+
 // A number, or "-" (text) and null (JSON) for a limit the file does not give.
 std::string limit_text(double value) { return std::isfinite(value) ? fmt::format("{:.6g}", value) : "-"; }
 json limit_json(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
