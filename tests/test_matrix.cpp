@@ -149,8 +149,8 @@ void check_combination(const ModelCase& model, const std::string& objective) {
       if (is_success(r->summary.status)) CHECK(r->optimized_objective >= ipopt.certificate.lower_bound * (1 - 1e-9));
       continue;
     }
-    CHECK(is_success(r->summary.status));
-    if (!is_success(r->summary.status)) continue;
+    CHECK(is_success(r->solver_status));
+    if (!is_success(r->solver_status)) continue;
     CHECK(r->summary.constraint_violation <= 1e-6);
     CHECK(r->optimized_objective == doctest::Approx(direct_values(r->optimized_robot, coarse_trajectory()).of(objective)).epsilon(1e-8));
     // A valid bound: never above the optimum (Ipopt's point may sit 1e-7 outside its bounds).

@@ -117,7 +117,7 @@ std::pair<OptimizationResult, OptimizationResult> both_solvers(const std::string
   auto slsqp = solve(model, options, "nlopt", {{"algorithm", "slsqp"}}, objective_options);
   for (const OptimizationResult* r : {&ipopt, &slsqp}) {
     INFO(model << ": " << r->summary.brief());
-    REQUIRE(is_success(r->summary.status));
+    REQUIRE(is_success(r->solver_status));
     // Ipopt relaxes bounds by 1e-8 of their size (bound_relax_factor): up to 8e-7 kg here.
     CHECK(r->summary.constraint_violation < 1e-6);
     CHECK(direct_z(r->optimized_rms, force_weight, moment_weight) == doctest::Approx(r->optimized_objective).epsilon(1e-9));

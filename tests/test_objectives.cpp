@@ -250,7 +250,7 @@ const OptionAssignments kIpoptForPeaks{{"mu_strategy", "monotone"}, {"ipopt.mu_i
 
 void check_solved(const OptimizationResult& r) {
   INFO(r.summary.brief());
-  REQUIRE(is_success(r.summary.status));
+  REQUIRE(is_success(r.solver_status));
   CHECK(r.summary.constraint_violation < 1e-6);
   CHECK(r.optimized_objective < r.original_objective);
 }

@@ -77,7 +77,7 @@ TEST_CASE("optimization: every NLopt algorithm runs the job") {
     options.emplace_back("algorithm", c.algorithm);
     const OptimizationResult r = solve("nlopt", options, nonnegative);
     INFO(r.summary.brief());
-    CHECK(is_success(r.summary.status));
+    CHECK(is_success(r.solver_status));
     CHECK(r.summary.constraint_violation < 1e-6);
     CHECK(r.all_realizable());
     CHECK(r.optimized_objective >= reference * (1 - 1e-9));

@@ -161,8 +161,8 @@ TEST_CASE("screening: the screened solve reaches the full epigraph's optimum wit
     const OptimizationResult full = solve_max(solver, options, false, N);
     INFO(screened.summary.full());
     INFO(full.summary.full());
-    REQUIRE(is_success(screened.summary.status));
-    REQUIRE(is_success(full.summary.status));
+    REQUIRE(is_success(screened.solver_status));
+    REQUIRE(is_success(full.solver_status));
     CHECK(full.summary.working_set_rows.empty());
     REQUIRE(screened.summary.working_set_rows.size() >= 2);  // at least one round added samples
     CHECK(screened.summary.working_set_rows.back() < kTerms * N / 2);

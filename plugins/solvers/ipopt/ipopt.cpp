@@ -309,7 +309,9 @@ class IpoptSolver : public cfw::Solver {
               cfw::above(0)},
              {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {},
               cfw::above(0, 0.5)}},
-            "ipopt"};
+            "ipopt",
+            // Ipopt's pass-through options that name files: it truncates output_file when it starts.
+            {{"output_file", cfw::FileRole::output}, {"option_file_name", cfw::FileRole::input}}};
   }
 
   // Every option is checked against Ipopt's registry here, so that a bad one fails before solving.
