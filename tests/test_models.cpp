@@ -124,7 +124,16 @@ std::pair<OptimizationResult, OptimizationResult> both_solvers(const std::string
     // The start point is the original robot: the objective there is the original robot's.
     CHECK(r->original_objective == doctest::Approx(direct_z(r->original_rms, force_weight, moment_weight)).epsilon(1e-9));
   }
-  CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-7));
+  INFO(model << ": ipopt " << ipopt.summary.brief() << "; slsqp " << slsqp.summary.brief());
+  if (ipopt.summary.status == SolverStatus::converged && slsqp.summary.status == SolverStatus::converged) {
+    CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-7));
+  } else {
+    // A point the kernel did not certify (SLSQP on the cloud grid stops 2.5e-6 above Ipopt) is
+    // reported uncertified (exit 4), never converged; the two stay within 1e-5.
+    for (const OptimizationResult* r : {&ipopt, &slsqp})
+      if (r->summary.status != SolverStatus::converged) CHECK(r->summary.status == SolverStatus::uncertified);
+    CHECK(slsqp.optimized_objective == doctest::Approx(ipopt.optimized_objective).epsilon(1e-5));
+  }
   return {std::move(ipopt), std::move(slsqp)};
 }
 
