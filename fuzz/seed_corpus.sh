@@ -57,6 +57,9 @@ printf 'solvers: [ipopt]\ncases:\n  - {name: arm, robot: robot.yaml, trajectory:
 for file in tests/bad_inputs/*; do
   [ -f "$file" ] || continue
   case "$file" in
+    # Valid but large by design (they test the memory estimate, not the parser): seconds per run
+    # under ASan, past the fuzzers' 10 s timeout.
+    */trajectory_million.yaml | */trajectory_tasks_huge.yaml | */robot_1000_links.yaml) ;;
     */robot_*.yaml) cp "$file" "$out/robot_yaml/" ;;
     *.urdf) cp "$file" "$out/urdf/" ;;
     */trajectory_*.yaml) cp "$file" "$out/trajectory_yaml/" ;;
