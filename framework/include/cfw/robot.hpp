@@ -10,6 +10,8 @@
 //   URDF: joint_placement = <origin> then a rotation taking z onto <axis>; L_i is the URDF link frame.
 #pragma once
 
+#include <cfw/geometry.hpp>
+#include <cfw/placement.hpp>
 #include <cfw/types.hpp>
 
 #include <limits>
@@ -21,17 +23,6 @@
 namespace cfw {
 
 enum class JointType { revolute, prismatic };
-
-// A rigid transform: a frame's axes (columns of `rotation`) and origin, in its parent frame.
-struct Placement {
-  Matrix3 rotation = Matrix3::Identity();
-  Vector3 translation = Vector3::Zero();
-  Placement operator*(const Placement& child) const {
-    return {rotation * child.rotation, translation + rotation * child.translation};
-  }
-  Vector3 operator*(const Vector3& point) const { return translation + rotation * point; }
-  Placement inverse() const { return {rotation.transpose(), -(rotation.transpose() * translation)}; }
-};
 
 enum class DhConvention { standard, modified };
 struct DhParameters {
@@ -73,6 +64,7 @@ struct Link {
   double mass = 0;
   Vector3 com = Vector3::Zero();          // from L_i's origin, in L_i
   Matrix3 inertia_com = Matrix3::Zero();  // about the COM, in L_i axes (tensor)
+  LinkGeometry geometry;                  // where its material may be (empty when the file gives none)
 };
 
 // Sets a link's placements (and `dh`) from DH parameters of either convention.
