@@ -12,6 +12,14 @@ endif()
 option(CFW_BUILD_TESTS "Build the doctest suite" ON)
 option(CFW_BUILD_BENCH "Build the benchmark program" ON)
 option(CFW_SANITIZE "Build everything (libcfw, plugins, cli, tests) with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CFW_CCACHE "Compile through ccache when it is installed" ON)
+find_program(CFW_CCACHE_PROGRAM ccache)
+if(CFW_CCACHE AND CFW_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  # Paths relative to the source tree, so that every clone (a CI checkout included) shares one cache.
+  set(cfw_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=true ${CFW_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${cfw_ccache})
+  set(CMAKE_C_COMPILER_LAUNCHER ${cfw_ccache})
+endif()
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/cfw, lib/libcfw.so, lib/cfw/plugins/*.so

@@ -144,6 +144,9 @@ std::string probe_in_child(const std::string& file, PluginKind kind, const std::
     ::dup2(null, STDERR_FILENO);
     const rlimit no_core{0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);
+    // A crash must end the child by its signal, which the parent names: handlers installed by a
+    // sanitizer or a host program would turn it into an ordinary exit status.
+    for (const int fatal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(fatal, SIG_DFL);
     std::string verdict = "ok";
     try {
       load_plugin(file, kind, name);
