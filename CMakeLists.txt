@@ -38,6 +38,7 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # URDF import: urdfdom parses, TinyXML (urdfdom's own XML library) gives line numbers and writes back.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)  # mesh files of link geometry (STL, OBJ, DAE)
 # MJCF import: MuJoCo's own compiler (Debian libmujoco-dev; its CMake package names a missing
 # libqhull_r include directory, so the header and library are found directly).
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)

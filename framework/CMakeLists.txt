@@ -19,6 +19,8 @@ add_library(cfw SHARED
   src/regressor.cpp
   src/reactions.cpp
   src/memory.cpp
+  src/geometry.cpp
+  src/urdf_geometry.cpp
   src/interfaces.cpp
   src/boundary.cpp
   src/problem.cpp
@@ -36,7 +38,7 @@ target_include_directories(cfw PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cfw PUBLIC Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp Boost::boost
-  PkgConfig::URDFDOM PkgConfig::TINYXML $<BUILD_INTERFACE:cfw_mujoco> $<BUILD_INTERFACE:cfw_cholmod> OpenSSL::Crypto ${CMAKE_DL_LIBS})
+  PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::ASSIMP $<BUILD_INTERFACE:cfw_mujoco> $<BUILD_INTERFACE:cfw_cholmod> OpenSSL::Crypto ${CMAKE_DL_LIBS})
 target_compile_definitions(cfw PRIVATE BOOST_DLL_USE_STD_FS)
 set_target_properties(cfw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # Install rules and the CMake package (find_package(cfw)): cmake/CfwPackage.cmake.

@@ -9,7 +9,7 @@ packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libboost-dev
           libfmt-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev doctest-dev
           liburdfdom-dev libtinyxml-dev liborocos-kdl-dev gnuplot-nox libsuitesparse-dev
-          libopenmpi-dev openmpi-bin clang-14 libclang-rt-14-dev libssl-dev libmujoco-dev)
+          libopenmpi-dev openmpi-bin clang-14 libclang-rt-14-dev libssl-dev libmujoco-dev libassimp-dev)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

@@ -47,7 +47,7 @@ add_custom_command(TARGET fixture_untrusted POST_BUILD COMMAND chmod g+w $<TARGE
 set(cfw_loading_fixtures fixture_loading_exit fixture_loading_segv fixture_loading_abort fixture_loading_info_throws
   fixture_spoof fixture_untrusted)
 
-foreach(component options robot urdf trajectory dynamics model objective plugins optimization certificate cli plot
+foreach(component options robot urdf geometry trajectory dynamics model objective plugins optimization certificate cli plot
     bad_inputs)
   add_executable(test_${component} test_${component}.cpp)
   target_link_libraries(test_${component} PRIVATE cfw_test_main)

@@ -46,6 +46,8 @@ struct InputOptions {
   cfw::ChainSelection chain;       // --base, --tip, --fixed-base (and --lock, parsed from `locks`)
   std::vector<std::string> locks;  // --lock JOINT=VALUE
   bool strict_limits = false;
+  std::string geometry = "collision";      // --geometry collision|visual|none
+  std::vector<std::string> package_paths;  // --package-path NAME=DIR
 };
 
 // --plot DIR [--plot-format F] [--plot-size WxH] on run and analyze; cfw plot has the same as
@@ -100,6 +102,10 @@ void add_input_options(CLI::App& command, InputOptions& input) {
                      "JOINT=VALUE (rad or m): hold a joint off the chain there (repeatable; default 0 clamped into its "
                      "limits)");
   command.add_flag("--fixed-base", input.chain.fixed_base, "weld floating and planar joints at their origin");
+  command.add_option("--geometry", input.geometry,
+                     "URDF elements giving each link's geometry: collision (default), visual or none");
+  command.add_option("--package-path", input.package_paths,
+                     "NAME=DIR: package://NAME/... mesh URIs are DIR/... (repeatable; also CFW_PACKAGE_PATH)");
   command.add_flag("--strict-limits", input.strict_limits,
                    "a trajectory outside a joint's position or velocity limit is an error, not a warning");
 }
@@ -120,7 +126,10 @@ cfw::Robot load_robot(const InputOptions& input) {
   if (input.robot.empty() && !chain.empty())
     throw cfw::InputError("--base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF --robot; the "
                           "default robot is one chain already");
-  cfw::Robot robot = input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot, chain);
+  cfw::GeometryOptions geometry;
+  geometry.elements = cfw::geometry_elements(input.geometry);
+  for (const std::string& path : input.package_paths) geometry.package_paths.push_back(cfw::parse_assignment(path, "--package-path"));
+  cfw::Robot robot = input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot, chain, geometry);
   for (const std::string& warning : robot.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   return robot;
 }

@@ -3,6 +3,7 @@
 #include <cfw/error.hpp>
 #include "outputs.hpp"
 
+#include <cfw/geometry.hpp>
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
@@ -312,6 +313,83 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
   return outputs::json_text(document);
 }
 
+// ---- Link geometry (issue 13): shapes, volume, bounds, and whether the stated inertia fits ----
+
+// The union's volume: exact for one shape that has one, else counted on voxels of 1/100 of the
+// longest side of the bounding box (`voxel` says which; 0: exact).
+struct GeometryVolume {
+  double volume = 0, voxel = 0;
+};
+GeometryVolume geometry_volume(const LinkGeometry& geometry, const std::string& link) {
+  if (geometry.shapes.size() == 1 && std::isfinite(geometry.shapes[0].volume())) return {geometry.shapes[0].volume(), 0};
+  const double voxel = geometry.bounds().sizes().maxCoeff() / 100;
+  return {voxelize(geometry, voxel, fmt::format("link '{}'", link)).volume(), voxel};
+}
+
+InertiaFit link_fit(const Link& link) {
+  return check_inertia_fit(link.geometry, link_parameters(link.mass, link.com, link.inertia_com));
+}
+
+bool any_geometry(const Robot& robot) {
+  return std::any_of(robot.links.begin(), robot.links.end(), [](const Link& link) { return !link.geometry.empty(); });
+}
+
+std::string geometry_text(const Robot& robot) {
+  if (!any_geometry(robot)) return "";
+  std::string out = "\nLink geometry (in each link frame) and whether the stated inertia can come from non-negative "
+                    "mass inside it\n";
+  for (const Link& link : robot.links) {
+    if (link.geometry.empty()) {
+      out += fmt::format("  {}: no geometry\n", printable(link.name));
+      continue;
+    }
+    const GeometryVolume volume = geometry_volume(link.geometry, link.name);
+    const Eigen::AlignedBox3d box = link.geometry.bounds();
+    out += fmt::format("  {}: {} shape{} ({}), volume {}{:.4g} m^3, bounds [{:.4g} {:.4g} {:.4g}] .. [{:.4g} {:.4g} "
+                       "{:.4g}] m: inertia {}\n",
+                       printable(link.name), link.geometry.shapes.size(), link.geometry.shapes.size() == 1 ? "" : "s",
+                       link.geometry.origin, volume.voxel > 0 ? "about " : "", volume.volume, box.min().x(),
+                       box.min().y(), box.min().z(), box.max().x(), box.max().y(), box.max().z(),
+                       link_fit(link).describe());
+    for (const Shape& shape : link.geometry.shapes) out += "      " + printable(shape.describe()) + "\n";
+  }
+  return out;
+}
+
+json geometry_json(const Robot& robot) {
+  json links = json::array();
+  for (const Link& link : robot.links) {
+    if (link.geometry.empty()) {
+      links.push_back({{"link", link.name}, {"shapes", json::array()}});
+      continue;
+    }
+    json shapes = json::array();
+    for (const Shape& shape : link.geometry.shapes) {
+      static const char* kinds[] = {"box", "cylinder", "sphere", "mesh"};
+      json entry = {{"kind", kinds[static_cast<int>(shape.kind)]}, {"source", shape.source}, {"describe", shape.describe()}};
+      if (std::isfinite(shape.volume())) entry["volume"] = shape.volume();
+      if (shape.kind == Shape::Kind::mesh) entry["closed"] = shape.closed;
+      shapes.push_back(entry);
+    }
+    const GeometryVolume volume = geometry_volume(link.geometry, link.name);
+    const Eigen::AlignedBox3d box = link.geometry.bounds();
+    const InertiaFit fit = link_fit(link);
+    links.push_back({{"link", link.name},
+                     {"origin", link.geometry.origin},
+                     {"shapes", shapes},
+                     {"volume", volume.volume},
+                     {"volume_voxel", volume.voxel},
+                     {"bounds", {{"min", to_json(Vector(box.min()))}, {"max", to_json(Vector(box.max()))}}},
+                     {"inertia_fit",
+                      {{"verdict", fit.describe()},
+                       {"grid_residual", fit.residual},
+                       {"ellipsoid_margin", fit.ellipsoid_margin},
+                       {"grid_points", fit.grid_points},
+                       {"grid_size", fit.grid_size}}}});
+  }
+  return links;
+}
+
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
   std::string out = robot_text(robot) + trajectory_line(trajectory) + "\n";
   out += "RMS over the trajectory: force |f| (N), moment |n| (N m, full and constraint part), drive effort\n";
@@ -319,7 +397,7 @@ std::string analysis_text(const Robot& robot, const Trajectory& trajectory, cons
   for (Index i = 0; i < robot.joint_count(); ++i)
     out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", i + 1, cell(rms.force[i]), cell(rms.moment[i]),
                        cell(rms.moment_constraint[i]), cell(rms.effort[i]));
-  return out;
+  return out + geometry_text(robot);
 }
 
 std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
@@ -334,6 +412,7 @@ std::string analysis_json(const Robot& robot, const Trajectory& trajectory, cons
         {"moment_constraint", to_json(rms.moment_constraint)},
         {"torque", to_json(rms.effort)}}},
   };
+  if (any_geometry(robot)) document["geometry"] = geometry_json(robot);
   return outputs::json_text(document);
 }
 

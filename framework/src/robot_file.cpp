@@ -6,6 +6,8 @@
 #include <cfw/robot.hpp>
 #include <cfw/urdf.hpp>
 
+#include <Eigen/Geometry>
+#include <filesystem>
 
 namespace cfw {
 
@@ -24,9 +26,73 @@ Matrix3 read_inertia(const yaml::Context& c, const YAML::Node& node, const std::
   return inertia;
 }
 
+// One entry of a link's `geometry:` list: exactly one of box: [x, y, z], cylinder: {radius, length},
+// sphere: RADIUS, mesh: FILE (with scale: [sx, sy, sz]), placed by xyz: and rpy: in the link frame.
+Shape read_shape(const yaml::Context& c, const YAML::Node& node, const std::string& field, double angle_scale,
+                 const GeometryOptions& options) {
+  if (!node.IsMap()) c.fail(node, field, "expected a mapping with one of box, cylinder, sphere, mesh");
+  yaml::check_keys(c, node, field, {"box", "cylinder", "sphere", "mesh", "scale", "xyz", "rpy"});
+  std::vector<std::string> kinds;
+  for (const char* kind : {"box", "cylinder", "sphere", "mesh"})
+    if (node[kind]) kinds.push_back(kind);
+  if (kinds.size() != 1)
+    c.fail(node, field, fmt::format("expected exactly one of box, cylinder, sphere, mesh, got {}",
+                                    kinds.empty() ? "none" : fmt::format("{}", fmt::join(kinds, ", "))));
+  if (node["scale"] && kinds[0] != "mesh") c.fail(node["scale"], field + ".scale", "only a mesh has a scale");
+  Shape shape;
+  const std::string at = field + "." + kinds[0];
+  if (kinds[0] == "box") {
+    shape.kind = Shape::Kind::box;
+    shape.size = yaml::vector3(c, node["box"], at);
+  } else if (kinds[0] == "cylinder") {
+    const YAML::Node cylinder = node["cylinder"];
+    yaml::check_keys(c, cylinder, at, {"radius", "length"});
+    shape.kind = Shape::Kind::cylinder;
+    const double radius = yaml::real(c, yaml::required(c, cylinder, at, "radius"), at + ".radius");
+    shape.size = Vector3(radius, radius, yaml::real(c, yaml::required(c, cylinder, at, "length"), at + ".length"));
+  } else if (kinds[0] == "sphere") {
+    shape.kind = Shape::Kind::sphere;
+    shape.size = Vector3::Constant(yaml::real(c, node["sphere"], at));
+  } else {
+    const std::string uri = yaml::text(c, node["mesh"], at);
+    const Vector3 scale = node["scale"] ? yaml::vector3(c, node["scale"], field + ".scale") : Vector3::Ones();
+    if (!(scale.minCoeff() > 0)) c.fail(node["scale"], field + ".scale", "must be three positive numbers");
+    const std::string where = fmt::format("{}:{}: {}", c.file, node["mesh"].Mark().line + 1, at);
+    const std::string directory = std::filesystem::path(c.file).parent_path().string();
+    shape = read_mesh(resolve_mesh_uri(uri, directory, options, where), scale, where);
+    shape.source = uri;
+  }
+  if (shape.kind != Shape::Kind::mesh) {
+    if (!(shape.size.minCoeff() > 0)) c.fail(node[kinds[0]], at, "sizes must be positive");
+    shape.source = fmt::format("{} {} {} {}", kinds[0], shape.size.x(), shape.size.y(), shape.size.z());
+  }
+  if (node["xyz"]) shape.placement.translation = yaml::vector3(c, node["xyz"], field + ".xyz");
+  if (node["rpy"]) {  // URDF's order: R = Rz(yaw) Ry(pitch) Rx(roll), in the file's angle unit
+    const Vector3 rpy = angle_scale * yaml::vector3(c, node["rpy"], field + ".rpy");
+    shape.placement.rotation = (Eigen::AngleAxisd(rpy.z(), Vector3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vector3::UnitY()) *
+                                Eigen::AngleAxisd(rpy.x(), Vector3::UnitX())).toRotationMatrix();
+  }
+  return shape;
+}
+
+LinkGeometry read_geometry(const yaml::Context& c, const YAML::Node& list, const std::string& field, double angle_scale,
+                           const GeometryOptions& options, std::vector<std::string>& warnings) {
+  if (!list.IsSequence() || list.size() == 0) c.fail(list, field, "expected a non-empty list of shapes");
+  LinkGeometry geometry;
+  geometry.origin = "geometry:";
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    geometry.shapes.push_back(read_shape(c, list[k], fmt::format("{}[{}]", field, k), angle_scale, options));
+    if (!geometry.shapes.back().closed)
+      warnings.push_back(fmt::format("{}: {}[{}]: mesh '{}' is not closed: its inside is taken as where its "
+                                     "generalized winding number is at least 1/2", c.file, field, k,
+                                     geometry.shapes.back().source));
+  }
+  return geometry;
+}
+
 Link read_link(const yaml::Context& c, const YAML::Node& node, const std::string& field, double angle_scale,
-               DhConvention convention) {
-  yaml::check_keys(c, node, field, {"name", "joint", "a", "b", "alpha", "theta", "mass", "com", "inertia"});
+               DhConvention convention, const GeometryOptions& options, std::vector<std::string>& warnings) {
+  yaml::check_keys(c, node, field, {"name", "joint", "a", "b", "alpha", "theta", "mass", "com", "inertia", "geometry"});
   Link link;
   link.name = node["name"] ? yaml::text(c, node["name"], field + ".name") : field;
   if (const YAML::Node joint = node["joint"]) {
@@ -54,12 +120,14 @@ Link read_link(const yaml::Context& c, const YAML::Node& node, const std::string
   const Realizability check = check_realizability(link_parameters(link.mass, link.com, link.inertia_com));
   if (!check.inertia_positive_definite || !check.triangle_inequality)
     c.fail(inertia, field + ".inertia", fmt::format("link '{}' is {}", link.name, check.describe()));
+  if (const YAML::Node geometry = node["geometry"])
+    link.geometry = read_geometry(c, geometry, field + ".geometry", angle_scale, options, warnings);
   return link;
 }
 
 }  // namespace
 
-Robot parse_robot(const std::string& text, const std::string& source_name) {
+Robot parse_robot(const std::string& text, const std::string& source_name, const GeometryOptions& geometry) {
   const yaml::Context c{source_name};
   const YAML::Node root = parse_yaml(text, source_name);
   if (!root.IsMap()) c.fail(root, "(top level)", "expected a mapping with name, gravity and links");
@@ -81,20 +149,21 @@ Robot parse_robot(const std::string& text, const std::string& source_name) {
   const YAML::Node links = yaml::required(c, root, "", "links");
   if (!links.IsSequence() || links.size() == 0) c.fail(links, "links", "expected a non-empty list of links");
   for (std::size_t i = 0; i < links.size(); ++i)
-    robot.links.push_back(read_link(c, links[i], fmt::format("links[{}]", i), angle_scale, convention));
+    robot.links.push_back(
+        read_link(c, links[i], fmt::format("links[{}]", i), angle_scale, convention, geometry, robot.warnings));
   return robot;
 }
 
-Robot load_robot(const std::string& path, const ChainSelection& selection) {
+Robot load_robot(const std::string& path, const ChainSelection& selection, const GeometryOptions& geometry) {
   const std::string text = read_text_file(path, "robot");
   const bool xml = path.ends_with(".urdf") || (text.find('<') != std::string::npos && text.find_first_not_of(" \t\r\n") == text.find('<'));
   if (xml && text.find("<mujoco") != std::string::npos && text.find("<robot") == std::string::npos)
     return load_mjcf(path, selection);
-  if (xml) return parse_urdf(text, path, selection);
+  if (xml) return parse_urdf(text, path, selection, Vector3(0, 0, -9.81), geometry);
   if (!selection.empty())
     throw InputError(fmt::format("{}: --base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF tree; a "
                                  "native robot file is one chain already", path));
-  return parse_robot(text, path);
+  return parse_robot(text, path, geometry);
 }
 
 }  // namespace cfw

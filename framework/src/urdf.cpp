@@ -2,6 +2,8 @@
 #include <cfw/error.hpp>
 #include <cfw/urdf.hpp>
 
+#include "urdf_geometry.hpp"
+
 #include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <fmt/format.h>
@@ -11,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -35,6 +38,11 @@ struct XmlIndex {
                                        : fmt::format("{}:{}: {}", source, it->second, printable(what)));
   }
   [[noreturn]] void fail_link(const std::string& link, const std::string& what) const { fail(link_line, link, what); }
+  std::string where_link(const std::string& link) const {
+    const auto it = link_line.find(link);
+    return printable(it == link_line.end() ? fmt::format("{}: link '{}'", source, link)
+                                           : fmt::format("{}:{}: link '{}'", source, it->second, link));
+  }
   [[noreturn]] void fail_joint(const std::string& joint, const std::string& what) const { fail(joint_line, joint, what); }
 };
 
@@ -516,7 +524,8 @@ void follow_leaders(const ChainPlan& plan, const XmlIndex& xml, Robot& robot) {
 
 // The robot along the planned chain: one cfw link per chain joint, carrying the mass of its body.
 Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const ChainSelection& selection,
-                  const std::string& text, const Vector3& root_gravity) {
+                  const std::string& text, const Vector3& root_gravity, const GeometryOptions& geometry) {
+  const std::string mesh_directory = std::filesystem::path(xml.source).parent_path().string();
   const ChainPlan plan = plan_chain(model, xml, selection);
   Robot robot;
   robot.name = model.getName();
@@ -551,6 +560,9 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
     collect_rigid_body(model, plan, *model.getLink(joint->child_link_name), Placement{}, body);
     moved.push_back(body.links.front().first);
     const Parameters10 parameters = body_parameters(body, xml, link.file_joint.merged);
+    for (const auto& [part, frame] : body.links)  // the links fixed to it bring their geometry along
+      append_urdf_geometry(*part, frame, geometry, mesh_directory, xml.where_link(part->name), link.geometry,
+                           robot.warnings);
     const std::string merged_note = link.file_joint.merged.empty() ? "" : fmt::format(" (with the links fixed to it: {})", fmt::join(link.file_joint.merged, ", "));
     if (!(parameters[0] > 0)) {
       if (massless.empty()) first_massless_note = merged_note;
@@ -584,7 +596,7 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
 }  // namespace
 
 Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection,
-                 const Vector3& root_gravity) {
+                 const Vector3& root_gravity, const GeometryOptions& geometry) {
   refuse_unreadable_text(text, source_name);
   const XmlIndex xml = index_xml(text, source_name);
   require_robot_name(text, source_name);
@@ -607,7 +619,7 @@ Robot parse_urdf(const std::string& text, const std::string& source_name, const 
     }
   }
   const urdf::ModelInterfaceSharedPtr model = parse_model(text, source_name);
-  return build_chain(*model, xml, selection, text, root_gravity);
+  return build_chain(*model, xml, selection, text, root_gravity, geometry);
 }
 
 namespace {

@@ -131,8 +131,10 @@ struct ChainSelection {
 
 // Reads a robot file: URDF (.urdf), MJCF (.xml, <mujoco>) or the native YAML format (documented in
 // README.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
-Robot load_robot(const std::string& path, const ChainSelection& selection = {});
-Robot parse_robot(const std::string& text, const std::string& source_name);
+// `geometry` chooses the URDF elements read as link geometry (YAML robots: their geometry: lists).
+Robot load_robot(const std::string& path, const ChainSelection& selection = {}, const GeometryOptions& geometry = {});
+// A link's `geometry:` list is always read; `geometry` gives its package paths.
+Robot parse_robot(const std::string& text, const std::string& source_name, const GeometryOptions& geometry = {});
 // The paper's PUMA 560 (data/robots/puma560.yaml, embedded at build time).
 Robot default_robot();
 const std::string& default_robot_text();

@@ -21,8 +21,10 @@ struct UrdfOrigin {
 // `selection` picks the chain (see ChainSelection); the joints off it are held and their links
 // merged into the chain link they hang from.
 // URDF has no gravity: `root_gravity` is taken in the root link's frame (MJCF gives its own).
+// `geometry`: which elements give each link's geometry (links merged into a chain link bring
+// theirs, transformed); mesh paths are relative to `source_name`'s folder.
 Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection = {},
-                 const Vector3& root_gravity = Vector3(0, 0, -9.81));
+                 const Vector3& root_gravity = Vector3(0, 0, -9.81), const GeometryOptions& geometry = {});
 
 // The robot as URDF. For a robot read from URDF: its own file with only <inertial> elements
 // changed (each moving link gets the link's mass properties; the links merged into it lose
