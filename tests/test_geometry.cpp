@@ -158,7 +158,7 @@ TEST_CASE("geometry: an open mesh is flagged and falls back to the generalized w
 
 TEST_CASE("geometry: unreadable, empty and zero-volume meshes are refused, naming what and the file") {
   CHECK_THROWS_WITH_AS(read_mesh(kMeshes + "/not_a_mesh.stl", Vector3::Ones(), "link 'a'"),
-                       doctest::Contains("link 'a': mesh '" + kMeshes + "/not_a_mesh.stl' cannot be read"), InputError);
+                       doctest::Contains(("link 'a': mesh '" + kMeshes + "/not_a_mesh.stl' cannot be read").c_str()), InputError);
   CHECK_THROWS_AS(read_mesh(kMeshes + "/empty.stl", Vector3::Ones(), "link 'a'"), InputError);
   CHECK_THROWS_WITH_AS(read_mesh(kMeshes + "/flat.obj", Vector3::Ones(), "link 'a'"),
                        doctest::Contains("flat.obj' encloses zero volume"), InputError);
@@ -185,8 +185,8 @@ TEST_CASE("geometry: mesh URIs resolve through --package-path, CFW_PACKAGE_PATH,
     const ScopedEnvironment path("CFW_PACKAGE_PATH", "/second:" + data);
     CHECK(resolve_mesh_uri("package://geometry/tetra.obj", "/nowhere", options, "x") == data + "/geometry/tetra.obj");
     CHECK_THROWS_WITH_AS(resolve_mesh_uri("package://parts/cube.stl", "/nowhere", options, "x"),
-                         "x: mesh 'package://parts/cube.stl' not found; tried: /first/cube.stl, /second/parts/cube.stl, " +
-                             data + "/parts/cube.stl (give --package-path parts=DIR or set CFW_PACKAGE_PATH)",
+                         ("x: mesh 'package://parts/cube.stl' not found; tried: /first/cube.stl, /second/parts/cube.stl, " +
+                          data + "/parts/cube.stl (give --package-path parts=DIR or set CFW_PACKAGE_PATH)").c_str(),
                          InputError);
   }
   CHECK_THROWS_WITH_AS(resolve_mesh_uri("http://example.org/a.stl", "/", options, "x"),
