@@ -375,7 +375,8 @@ TEST_CASE("cli: a URDF tree with --tip: the joint table, the locked joints and t
 
 TEST_CASE("cli: the default trajectory of a robot with joint limits moves within them") {
   const fs::path dir = test::fresh_directory("cli_limits");
-  const test::CommandResult r = test::run_cli("analyze --strict-limits --robot " +
+  // --geometry none: the Jaco's meshes are not in the repository.
+  const test::CommandResult r = test::run_cli("analyze --strict-limits --geometry none --robot " +
                                               quoted(fs::path(test::source_path("tests/data/example-robot-data/kinova.urdf"))) +
                                               " --csv " + quoted(dir / "csv"));
   INFO(r.output);
