@@ -39,6 +39,9 @@ LinkGeometry geometry_of(std::vector<Shape> shapes) {
 Placement turned(double angle, const Vector3& axis, const Vector3& translation) {
   return {Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(), translation};
 }
+// Relative agreement (doctest's Approx adds 1 to the scale, which makes small volumes agree with anything).
+bool close(double value, double expected, double tolerance) { return std::abs(value - expected) <= tolerance * std::abs(expected); }
+
 Shape mesh(const std::string& name, const Vector3& scale = Vector3::Ones()) {
   return read_mesh(kMeshes + "/" + name, scale, "test");
 }
@@ -66,8 +69,8 @@ TEST_CASE("geometry: primitives contain what they should, and their bounds hold 
   CHECK_FALSE(cylinder.contains(placement * Vector3(0, 0, 0.201)));
   CHECK(sphere.contains(placement * Vector3(0.0799, 0, 0)));
   CHECK_FALSE(sphere.contains(placement * Vector3(0.0566, 0.0566, 0)));
-  CHECK(box.volume() == doctest::Approx(0.006).epsilon(1e-14));
-  CHECK(cylinder.volume() == doctest::Approx(std::numbers::pi * 0.05 * 0.05 * 0.4).epsilon(1e-14));
+  CHECK(close(box.volume(), 0.006, 1e-14));
+  CHECK(close(cylinder.volume(), std::numbers::pi * 0.05 * 0.05 * 0.4, 1e-14));
   // Bounds: every point inside lies within them, and they are tight for the cylinder.
   std::mt19937 random(5);
   std::uniform_real_distribution<double> coordinate(-0.5, 0.5);
@@ -83,21 +86,25 @@ TEST_CASE("geometry: primitives contain what they should, and their bounds hold 
 }
 
 TEST_CASE("geometry: the voxel volume of a sphere and of a cylinder converges to the exact one") {
-  const LinkGeometry sphere = geometry_of({primitive(Shape::Kind::sphere, Vector3::Constant(0.1))});
-  const LinkGeometry cylinder = geometry_of(
-      {primitive(Shape::Kind::cylinder, Vector3(0.05, 0.05, 0.3), turned(0.4, Vector3(1, 1, 0), Vector3(0.2, 0, 0)))});
-  for (const LinkGeometry* geometry : {&sphere, &cylinder}) {
+  const double r = 0.1, cylinder_r = 0.05, length = 0.3;
+  const LinkGeometry sphere = geometry_of({primitive(Shape::Kind::sphere, Vector3::Constant(r))});
+  const LinkGeometry cylinder = geometry_of({primitive(Shape::Kind::cylinder, Vector3(cylinder_r, cylinder_r, length),
+                                                       turned(0.4, Vector3(1, 1, 0), Vector3(0.2, 0, 0)))});
+  const std::vector<std::pair<const LinkGeometry*, double>> cases = {
+      {&sphere, 4 * std::numbers::pi * r * r},
+      {&cylinder, 2 * std::numbers::pi * cylinder_r * (cylinder_r + length)}};
+  for (const auto& [geometry, area] : cases) {
     const double exact = geometry->shapes[0].volume();
-    double previous = 1;
+    double error = 0;
     for (const double resolution : {0.02, 0.01, 0.005, 0.0025}) {
       const VoxelGrid grid = voxelize(*geometry, resolution, "test");
-      const double error = std::abs(grid.volume() - exact) / exact;
-      INFO("resolution ", resolution, ": ", grid.centres.size(), " cells, relative error ", error);
-      CHECK(error < previous);
-      previous = error;
+      error = std::abs(grid.volume() - exact);
+      INFO("resolution ", resolution, ": ", grid.centres.size(), " cells, relative error ", error / exact);
+      // Only cells cut by the surface can be wrong: those within half a cell diagonal of it.
+      CHECK(error <= area * resolution * std::sqrt(3.0) / 2);
       for (const Vector3& centre : grid.centres) REQUIRE(geometry->contains(centre));
     }
-    CHECK(previous < 0.005);
+    CHECK(error / exact < 0.002);
   }
 }
 
@@ -106,13 +113,13 @@ TEST_CASE("geometry: closed STL and OBJ meshes are read, welded, closed, with th
   CHECK(cube.closed);
   CHECK(cube.vertices.size() == 8);
   CHECK(cube.triangles.size() == 12);
-  CHECK(cube.volume() == doctest::Approx(1e-3).epsilon(1e-12));
+  CHECK(close(cube.volume(), 1e-3, 1e-6));  // assimp reads single precision
   const Shape tetra = mesh("tetra.obj");
   CHECK(tetra.closed);
-  CHECK(tetra.volume() == doctest::Approx(1e-3 / 6).epsilon(1e-12));
+  CHECK(close(tetra.volume(), 1e-3 / 6, 1e-6));
   const Shape scaled = mesh("cube.stl", Vector3(2, 1, 3));
-  CHECK(scaled.volume() == doctest::Approx(6e-3).epsilon(1e-12));
-  CHECK(scaled.bounds().sizes().isApprox(Vector3(0.2, 0.1, 0.3), 1e-12));
+  CHECK(close(scaled.volume(), 6e-3, 1e-6));
+  CHECK(scaled.bounds().sizes().isApprox(Vector3(0.2, 0.1, 0.3), 1e-6));
 }
 
 TEST_CASE("geometry: a closed mesh's inside test agrees with the primitive it triangulates, on edges too") {
@@ -124,7 +131,9 @@ TEST_CASE("geometry: a closed mesh's inside test agrees with the primitive it tr
     cube.placement = where;
     const LinkGeometry as_mesh = geometry_of({cube});
     const LinkGeometry as_box = geometry_of({primitive(Shape::Kind::box, Vector3::Constant(0.1), where)});
-    for (const double resolution : {0.1 / 9, 0.1 / 7, 0.1 / 10, 0.013}) {
+    // Symmetric grids (no centre on a face): odd counts put a column through the faces' centres,
+    // where both diagonals cross; every count puts columns along the diagonals x = y and x = -y.
+    for (const double resolution : {0.0115, 0.0105, 0.0145, 0.013}) {
       INFO("resolution ", resolution);
       CHECK(voxelize(as_mesh, resolution, "mesh").centres.size() == voxelize(as_box, resolution, "box").centres.size());
     }
@@ -138,8 +147,8 @@ TEST_CASE("geometry: a closed mesh's inside test agrees with the primitive it tr
     REQUIRE(cube.contains(p) == box.contains(p));
   }
   CHECK(cube.contains(placement * Vector3::Zero()));  // on the columns of two diagonals and the centre
-  const VoxelGrid tetra = voxelize(geometry_of({mesh("tetra.obj")}), 0.001, "tetra");
-  CHECK(tetra.volume() == doctest::Approx(1e-3 / 6).epsilon(0.03));
+  const VoxelGrid tetra = voxelize(geometry_of({mesh("tetra.obj")}), 0.00093, "tetra");
+  CHECK(close(tetra.volume(), 1e-3 / 6, 0.03));
 }
 
 TEST_CASE("geometry: an open mesh is flagged and falls back to the generalized winding number") {
@@ -152,8 +161,9 @@ TEST_CASE("geometry: an open mesh is flagged and falls back to the generalized w
   CHECK_FALSE(open.contains(Vector3(0.06, 0, 0)));
   CHECK(open.describe().find("open") != std::string::npos);
   const VoxelGrid grid = voxelize(geometry_of({open}), 0.01, "open");
-  CHECK(grid.centres.size() > 500);
-  CHECK(grid.centres.size() < 1000);
+  // The lid's hole is filled smoothly: nearly all of the cube's 1000 cells.
+  CHECK(grid.centres.size() > 900);
+  CHECK(grid.centres.size() <= 1000);
 }
 
 TEST_CASE("geometry: unreadable, empty and zero-volume meshes are refused, naming what and the file") {
@@ -236,7 +246,7 @@ TEST_CASE("geometry: URDF collision or visual elements, with origin and scale, a
   CHECK(geometry.shapes[0].placement.translation.isApprox(Vector3(0, 0, 0.25)));
   CHECK(geometry.shapes[2].kind == Shape::Kind::mesh);
   CHECK(geometry.shapes[2].source == "cube.stl");
-  CHECK(geometry.shapes[2].volume() == doctest::Approx(2e-3).epsilon(1e-12));
+  CHECK(close(geometry.shapes[2].volume(), 2e-3, 1e-6));
   CHECK(geometry.contains(Vector3(0, 0, -0.1) + Eigen::AngleAxisd(0.5, Vector3::UnitZ()) * Vector3(0.04, 0.09, 0)));
   // The tool's box, fixed 0.5 m up and turned 90 degrees: its 0.2 m side now runs along y.
   CHECK(geometry.shapes[3].kind == Shape::Kind::box);
@@ -276,7 +286,8 @@ TEST_CASE("geometry: the Bravo 7's collision meshes (real STL files) are closed 
   const Shape& hull = bravo.links[0].geometry.shapes[0];
   REQUIRE(hull.kind == Shape::Kind::mesh);
   const VoxelGrid grid = voxelize(geometry_of({hull}), 0.002, "hull");
-  CHECK(grid.volume() == doctest::Approx(hull.volume()).epsilon(0.05));
+  INFO(hull.source, ": voxels ", grid.volume(), " m^3, exact ", hull.volume(), " m^3");
+  CHECK(close(grid.volume(), hull.volume(), 0.05));
 }
 
 TEST_CASE("geometry: a Jaco COLLADA mesh (real DAE file) is read in metres, Z up as in ROS") {
@@ -313,7 +324,7 @@ links:
   REQUIRE(geometry.shapes.size() == 4);
   CHECK(geometry.origin == "geometry:");
   CHECK(geometry.shapes[0].bounds().sizes().isApprox(Vector3(0.2, 0.1, 0.3), 1e-12));  // turned by 90 degrees
-  CHECK(geometry.shapes[3].volume() == doctest::Approx(8e-3 / 6).epsilon(1e-12));
+  CHECK(close(geometry.shapes[3].volume(), 8e-3 / 6, 1e-6));
   const auto with = [&](const std::string& shapes) {
     return robot_text.substr(0, robot_text.find("      - box")) + shapes;
   };

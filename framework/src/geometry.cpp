@@ -286,7 +286,9 @@ VoxelGrid voxelize(const LinkGeometry& geometry, double resolution, const std::s
   double cells = 1;
   for (int axis = 0; axis < 3; ++axis) {
     const double extent = box.max()[axis] - box.min()[axis];
-    const double count = std::max(1.0, std::ceil(extent / resolution));
+    // Round-off must not add a layer of cells whose centres lie on the faces (0.1 / 0.01 is
+    // 10.000000000000002; meshes are read in single precision): 1e-6 of a cell is given up.
+    const double count = std::max(1.0, std::ceil(extent / resolution * (1 - 1e-6)));
     cells *= count;
     // Centred on the bounding box, so that a symmetric geometry gets a symmetric grid.
     grid.origin[axis] = 0.5 * (box.min()[axis] + box.max()[axis]) - 0.5 * (count - 1) * resolution;
@@ -343,13 +345,15 @@ Shape read_mesh(const std::string& file, const Vector3& scale, const std::string
     }
   }
   if (shape.triangles.empty()) throw InputError(fmt::format("{}: mesh '{}' has no triangles", what, file));
-  // Closed: every edge used once in each direction (so also consistently oriented).
+  // Closed: every edge used as often in one direction as in the other (a consistently oriented
+  // surface without boundary; edges where two parts touch, used twice each way, are fine), so
+  // that the winding number, and the crossing test, are defined everywhere off the surface.
   std::map<std::pair<int, int>, int> directed;
   for (const Eigen::Vector3i& t : shape.triangles)
     for (int e = 0; e < 3; ++e) ++directed[{t[e], t[(e + 1) % 3]}];
   shape.closed = std::all_of(directed.begin(), directed.end(), [&](const auto& entry) {
     const auto reverse = directed.find({entry.first.second, entry.first.first});
-    return entry.second == 1 && reverse != directed.end() && reverse->second == 1;
+    return reverse != directed.end() && reverse->second == entry.second;
   });
   const double diagonal = shape.bounds().diagonal().norm();
   if (shape.closed && !(shape.volume() > 1e-9 * std::pow(diagonal, 3)))
