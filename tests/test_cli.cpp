@@ -394,3 +394,35 @@ TEST_CASE("cli: the default trajectory of a robot with joint limits moves within
   CHECK(puma.source == default_trajectory(6).source);
   CHECK(puma.q == default_trajectory(6).q);
 }
+
+TEST_CASE("cli: analyze reports each link's geometry and whether its inertia fits, in text and JSON") {
+  const fs::path dir = test::fresh_directory("cli_geometry");
+  const std::string bravo = quoted(fs::path(test::source_path("tests/data/example-robot-data/bravo7_no_ee.urdf")));
+  const test::CommandResult r = test::run_cli("analyze --robot " + bravo + " --output " + quoted(dir / "analysis.json"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("Link geometry (in each link frame)") != std::string::npos);
+  CHECK(r.output.find("  link2: 1 shape (collision), volume 0.0008567 m^3") != std::string::npos);
+  CHECK(r.output.find("RS2-217_convex_hull.stl (") != std::string::npos);
+  const nlohmann::json geometry = test::read_json(dir / "analysis.json")["geometry"];
+  REQUIRE(geometry.size() == 6);
+  for (const nlohmann::json& link : geometry) {
+    INFO(link.dump());
+    CHECK(link["origin"] == "collision");
+    CHECK(link["volume"].get<double>() > 0);
+    const std::string verdict = link["inertia_fit"]["verdict"];
+    CHECK((verdict == "fits" || verdict == "undecided" || verdict == "cannot fit (outside the bounding ellipsoid)"));
+  }
+  // The file's link2: 1.55 kg whose inertia about the COM puts its mass 0.094 m (RMS) from the COM,
+  // in a hull whose bounding box's half-diagonal is 0.103 m: only mass near the corners would do.
+  CHECK(geometry[0]["link"] == "link2");
+  CHECK(geometry[0]["inertia_fit"]["verdict"] == "cannot fit (outside the bounding ellipsoid)");
+  // --geometry none: no geometry section; --geometry visual: the visual meshes are not shipped.
+  const test::CommandResult none = test::run_cli("analyze --geometry none --robot " + bravo);
+  CHECK(none.exit_code == 0);
+  CHECK(none.output.find("Link geometry") == std::string::npos);
+  const test::CommandResult visual = test::run_cli("analyze --geometry visual --robot " + bravo);
+  CHECK(visual.exit_code == 2);
+  CHECK(visual.output.find("link 'link2': mesh 'package://example-robot-data/robots/bravo7_description/meshes/RS2-217.stl' "
+                           "not found; tried: ") != std::string::npos);
+}

@@ -397,7 +397,9 @@ std::vector<std::string> package_candidates(const std::string& package, const st
     candidates.push_back((fs::path(directory) / package / rest).string());
   }
   // A robot file inside its package: the nearest enclosing folder of that name.
-  for (fs::path at = fs::absolute(base_directory); !at.empty() && at != at.root_path(); at = at.parent_path())
+  std::error_code error;  // "" is the current directory
+  for (fs::path at = fs::absolute(base_directory.empty() ? "." : base_directory, error).lexically_normal();
+       !error && !at.empty() && at != at.root_path(); at = at.parent_path())
     if (at.filename() == package) {
       candidates.push_back((at / rest).string());
       break;
