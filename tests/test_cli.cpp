@@ -414,7 +414,7 @@ TEST_CASE("cli: analyze reports each link's geometry and whether its inertia fit
     CHECK((verdict == "fits" || verdict == "undecided" || verdict == "cannot fit (outside the bounding ellipsoid)"));
   }
   // The file's link2: 1.55 kg whose inertia about the COM puts its mass 0.094 m (RMS) from the COM,
-  // in a hull whose bounding box's half-diagonal is 0.103 m: only mass near the corners would do.
+  // in a hull of about 0.14 x 0.09 x 0.12 m.
   CHECK(geometry[0]["link"] == "link2");
   CHECK(geometry[0]["inertia_fit"]["verdict"] == "cannot fit (outside the bounding ellipsoid)");
   // --geometry none: no geometry section; --geometry visual: the visual meshes are not shipped.
