@@ -140,12 +140,71 @@ TEST_CASE("robot: inertial parameters round-trip and realizability checks") {
     CHECK(check_realizability(robot.inertial_parameters().segment<10>(10 * i)).realizable());
     CHECK(check_realizability(robot.inertial_parameters().segment<10>(10 * i)).pseudo_inertia_psd);
   }
-  // A point mass far from the origin with no inertia of its own about the COM: not positive definite.
-  Eigen::Matrix<double, 10, 1> point = link_parameters(1.0, Vector3(1, 0, 0), Matrix3::Zero());
-  CHECK_FALSE(check_realizability(point).inertia_positive_definite);
-  CHECK(check_realizability(point).pseudo_inertia_psd);
   // Negative second moment along x: the pseudo-inertia is indefinite.
-  point = link_parameters(1.0, Vector3::Zero(), Vector3(0.3, 0.05, 0.05).asDiagonal());
-  CHECK_FALSE(check_realizability(point).triangle_inequality);
-  CHECK_FALSE(check_realizability(point).pseudo_inertia_psd);
+  const Eigen::Matrix<double, 10, 1> flat = link_parameters(1.0, Vector3::Zero(), Vector3(0.3, 0.05, 0.05).asDiagonal());
+  CHECK_FALSE(check_realizability(flat).triangle_inequality);
+  CHECK_FALSE(check_realizability(flat).pseudo_inertia_psd);
+  CHECK_FALSE(check_realizability(flat).realizable());
+}
+
+namespace {
+// The ten parameters of point masses (mass, position), summed as a point-set model's map does:
+// the COM inertia then carries the round-off of the parallel-axis shift.
+Eigen::Matrix<double, 10, 1> point_masses(const std::vector<std::pair<double, Vector3>>& points) {
+  Eigen::Matrix<double, 10, 1> sum = Eigen::Matrix<double, 10, 1>::Zero();
+  for (const auto& [mass, position] : points) sum += link_parameters(mass, position, Matrix3::Zero());
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("robot: point, line and lamina masses are degenerate, never flipped to 'not realizable' by round-off") {
+  // Far from the origin (1e3 m) and close to it, light and heavy: the verdict is the same for all.
+  for (const double scale : {1e-3, 1.0, 1e3}) {
+    for (const double mass : {0.187, 1e4}) {
+      INFO("scale " << scale << " mass " << mass);
+      const Vector3 a = scale * Vector3(0.37, -1.21, 0.83), b = scale * Vector3(-0.52, 0.44, 1.07),
+                    c = scale * Vector3(0.91, 0.13, -0.66);
+      const Realizability point = check_realizability(point_masses({{mass, a}}));
+      CHECK(point.realizable());
+      CHECK(point.degenerate());
+      CHECK(point.extent == Realizability::Extent::point);
+      CHECK(point.describe().starts_with("degenerate (realizable only as an idealisation: a point mass"));
+      const Realizability line = check_realizability(point_masses({{mass, a}, {0.3 * mass, b}}));
+      CHECK(line.realizable());
+      CHECK(line.extent == Realizability::Extent::line);
+      CHECK(line.describe().find("mass on a line") != std::string::npos);
+      const Realizability plane = check_realizability(point_masses({{mass, a}, {0.3 * mass, b}, {2 * mass, c}}));
+      CHECK(plane.realizable());
+      CHECK(plane.extent == Realizability::Extent::plane);
+      const Realizability solid =
+          check_realizability(point_masses({{mass, a}, {0.3 * mass, b}, {2 * mass, c}, {mass, Vector3::Zero()}}));
+      CHECK(solid.realizable());
+      CHECK_FALSE(solid.degenerate());
+      CHECK(solid.describe().starts_with("realizable ("));
+    }
+  }
+  // The allowance is the link's scale (mass x size^2), not its largest moment: a solid 1 kg link
+  // of 1 m whose smallest second moment is 1e-6 kg m^2 is solid, and a negative one of that size
+  // is not realizable, whatever the other moments are.
+  const Matrix3 thin = Vector3(0.5, 0.5, 1.0 - 1e-6).asDiagonal();  // second moment 5e-7 kg m^2 along z
+  CHECK(check_realizability(link_parameters(1.0, Vector3(1, 0, 0), thin)).extent == Realizability::Extent::solid);
+  const Matrix3 impossible = Vector3(0.5, 0.5, 1.0 + 1e-6).asDiagonal();
+  CHECK_FALSE(check_realizability(link_parameters(1.0, Vector3(1, 0, 0), impossible)).realizable());
+  // The geometry's size widens the allowance: 1e-12 kg m^2 of negative second moment is round-off
+  // for a 1 kg link 1 km long, and a violation for one within 1 mm of its origin.
+  const Matrix3 barely = Vector3(1e-6, 1e-6, 2e-6 + 2e-12).asDiagonal();
+  CHECK_FALSE(check_realizability(link_parameters(1.0, Vector3::Zero(), barely)).realizable());
+  CHECK(check_realizability(link_parameters(1.0, Vector3::Zero(), barely), 1e3).realizable());
+}
+
+TEST_CASE("robot: a point-mass link in a robot file loads with a note saying it is degenerate") {
+  const auto dir = test::fresh_directory("degenerate_link");
+  // Lynxmotion AL5D's wrist: 0.187 kg with a zero inertia tensor.
+  test::write_file(dir / "point.yaml", replaced(replaced(kOneLink, "mass: 2.0", "mass: 0.187"),
+                                                "{xx: 0.01, yy: 0.05, zz: 0.05}", "{xx: 0, yy: 0, zz: 0}"));
+  const Robot robot = load_robot((dir / "point.yaml").string());
+  REQUIRE(robot.warnings.size() == 1);
+  CHECK(robot.warnings[0].find("link 'arm' is degenerate (realizable only as an idealisation: a point mass") !=
+        std::string::npos);
+  CHECK(load_robot(test::source_path("data/robots/puma560.yaml")).warnings.empty());
 }

@@ -267,6 +267,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
                      {"inertia_com", to_json(link.properties.inertia_com)},
                      {"point_masses", points},
                      {"realizable", link.realizability.realizable()},
+                     {"degenerate", link.realizability.degenerate()},
                      {"inertia_positive_definite", link.realizability.inertia_positive_definite},
                      {"triangle_inequality", link.realizability.triangle_inequality},
                      {"pseudo_inertia_psd", link.realizability.pseudo_inertia_psd},

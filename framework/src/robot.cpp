@@ -5,6 +5,9 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace cfw {
 
 using Parameters10 = Eigen::Matrix<double, 10, 1>;
@@ -78,28 +81,31 @@ Robot Robot::with_inertial_parameters(const Vector& parameters) const {
   return copy;
 }
 
-Realizability check_realizability(const Eigen::Ref<const Parameters10>& p) {
+Realizability check_realizability(const Eigen::Ref<const Parameters10>& p, double size) {
   Realizability r;
   const MassProperties props = mass_properties(p);
   r.positive_mass = props.mass > 0;
+  const Matrix3 inertia = inertia_about_origin(p);
+  if (!r.positive_mass) {
+    r.pseudo_inertia_psd = p.isZero(0);
+    return r;
+  }
+  // The link's scale: the mass's RMS distance from the origin, tr(Sigma) / m with Sigma the second
+  // moments (NOTES.md 5), or the geometry's extent; round-off in the COM inertia is eps of it.
+  const double rms_radius_squared = std::abs(0.5 * inertia.trace()) / props.mass;
+  r.tolerance = kRealizabilityTolerance * props.mass * std::max(rms_radius_squared, size * size);
   const Eigen::SelfAdjointEigenSolver<Matrix3> eigen(props.inertia_com, Eigen::EigenvaluesOnly);
   r.principal_moments = eigen.eigenvalues();
   const Vector3& e = r.principal_moments;
-  // Round-off allowance: point masses on a line (a thin rod's idealisation, where non-negative
-  // point-mass optima often end) have a zero principal moment that evaluates to about -1e-16.
-  const double tolerance = kRealizabilityTolerance * e.cwiseAbs().maxCoeff();
-  r.inertia_positive_definite = r.positive_mass && e.minCoeff() > -tolerance;
-  r.triangle_inequality = e[0] <= e[1] + e[2] + tolerance && e[1] <= e[0] + e[2] + tolerance &&
-                          e[2] <= e[0] + e[1] + tolerance;
-  // Pseudo-inertia [Sigma h; h^T m] with Sigma = tr(I)/2 * 1 - I: the second moments of the mass.
-  const Matrix3 inertia = inertia_about_origin(p);
-  Eigen::Matrix4d pseudo = Eigen::Matrix4d::Zero();
-  pseudo.topLeftCorner<3, 3>() = 0.5 * inertia.trace() * Matrix3::Identity() - inertia;
-  pseudo.topRightCorner<3, 1>() = p.segment<3>(1);
-  pseudo.bottomLeftCorner<1, 3>() = p.segment<3>(1).transpose();
-  pseudo(3, 3) = p[0];
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> pseudo_eigen(pseudo, Eigen::EigenvaluesOnly);
-  r.pseudo_inertia_psd = pseudo_eigen.eigenvalues().minCoeff() >= -kRealizabilityTolerance * pseudo.cwiseAbs().maxCoeff();
+  r.inertia_positive_definite = e.minCoeff() >= -r.tolerance;
+  r.triangle_inequality = e[0] <= e[1] + e[2] + r.tolerance && e[1] <= e[0] + e[2] + r.tolerance &&
+                          e[2] <= e[0] + e[1] + r.tolerance;
+  // The second moments about the COM along the principal axes, (e_j + e_k - e_i) / 2: J >= 0 iff
+  // all are >= 0 (Schur complement of m), and each that is zero removes one dimension of the mass.
+  const Vector3 second_moments = Vector3::Constant(0.5 * e.sum()) - e;
+  r.pseudo_inertia_psd = second_moments.minCoeff() >= -r.tolerance;
+  const auto spanned = (second_moments.array() > r.tolerance).count();
+  r.extent = static_cast<Realizability::Extent>(spanned);
   return r;
 }
 
@@ -110,6 +116,10 @@ std::string Realizability::describe() const {
                   principal_moments[1], principal_moments[2]);
   if (!inertia_positive_definite) return "not realizable: inertia about the COM is not positive definite (" + moments + ")";
   if (!triangle_inequality) return "not realizable: principal moments violate the triangle inequality (" + moments + ")";
+  static constexpr const char* kExtent[] = {"a point mass", "mass on a line", "mass in a plane"};
+  if (degenerate())
+    return fmt::format("degenerate (realizable only as an idealisation: {}; {})", kExtent[static_cast<int>(extent)],
+                       moments);
   return "realizable (" + moments + ")";
 }
 

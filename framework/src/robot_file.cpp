@@ -85,7 +85,17 @@ Robot parse_robot(const std::string& text, const std::string& source_name) {
   return robot;
 }
 
-Robot load_robot(const std::string& path, const ChainSelection& selection) {
+namespace {
+// A point, line or lamina mass is accepted (published files have them, e.g. a 0.187 kg point-mass
+// link of the Lynxmotion AL5D) with a note, since no solid body has exactly those parameters.
+void note_degenerate_links(Robot& robot) {
+  for (const Link& link : robot.links)
+    if (const Realizability check = check_realizability(link_parameters(link.mass, link.com, link.inertia_com));
+        check.degenerate())
+      robot.warnings.push_back(fmt::format("{}: link '{}' is {}", robot.source, link.name, check.describe()));
+}
+
+Robot read_robot_file(const std::string& path, const ChainSelection& selection) {
   const std::string text = read_text_file(path, "robot");
   const bool xml = path.ends_with(".urdf") || (text.find('<') != std::string::npos && text.find_first_not_of(" \t\r\n") == text.find('<'));
   if (xml && text.find("<mujoco") != std::string::npos && text.find("<robot") == std::string::npos)
@@ -95,6 +105,13 @@ Robot load_robot(const std::string& path, const ChainSelection& selection) {
     throw InputError(fmt::format("{}: --base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF tree; a "
                                  "native robot file is one chain already", path));
   return parse_robot(text, path);
+}
+}  // namespace
+
+Robot load_robot(const std::string& path, const ChainSelection& selection) {
+  Robot robot = read_robot_file(path, selection);
+  note_degenerate_links(robot);
+  return robot;
 }
 
 }  // namespace cfw

@@ -106,19 +106,29 @@ MassProperties mass_properties(const Eigen::Ref<const Eigen::Matrix<double, 10, 
 // Inertia tensor about L_i's origin from the parameter vector.
 Matrix3 inertia_about_origin(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
 
-// Physical realizability of one link's inertial parameters. Eigenvalue tests allow round-off of
-// kRealizabilityTolerance times the largest eigenvalue.
+// Physical realizability of one link's inertial parameters (NOTES.md 5). Round-off is allowed on
+// the link's own scale, kRealizabilityTolerance x mass x size^2 (kg m^2), with size the larger of
+// the mass's RMS distance from L_i's origin and `size` (the link's geometry, when it has one): a
+// point mass's zero principal moments (about 1e-18 after round-off) are then exactly "degenerate",
+// never "not realizable", and a solid link's moments are far above the allowance.
 inline constexpr double kRealizabilityTolerance = 1e-9;
 struct Realizability {
+  // How many dimensions the mass spans about its COM: 3 a solid body; 2 a lamina (all mass in a
+  // plane), 1 a line (a thin rod), 0 a point: these are realizable only as idealisations.
+  enum class Extent { point = 0, line = 1, plane = 2, solid = 3 };
   bool positive_mass = false;
-  bool inertia_positive_definite = false;  // inertia about the COM (a zero moment within round-off passes)
+  bool inertia_positive_definite = false;  // inertia about the COM (a zero moment within the allowance passes)
   bool triangle_inequality = false;        // principal moments: each <= sum of the other two
   bool pseudo_inertia_psd = false;         // 4x4 pseudo-inertia about L_i's origin
+  Extent extent = Extent::solid;           // meaningful when realizable()
   Vector3 principal_moments = Vector3::Zero();
+  double tolerance = 0;                    // the allowance used, kg m^2
   bool realizable() const { return positive_mass && inertia_positive_definite && triangle_inequality; }
+  bool degenerate() const { return realizable() && extent != Extent::solid; }
   std::string describe() const;  // one line in plain words
 };
-Realizability check_realizability(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
+// `size` (m): the link's extent from L_i's origin when its geometry is known, else 0.
+Realizability check_realizability(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters, double size = 0);
 
 // Which serial chain of a robot file whose joints form a tree (URDF, MJCF): --base, --tip, --lock,
 // --fixed-base. Empty: the file's root, and the one chain its moving joints form.
