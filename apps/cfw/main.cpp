@@ -1,5 +1,6 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
+#include "density_output.hpp"
 #include "plugin_options.hpp"
 #include "outputs.hpp"
 #include "number_checks.hpp"
@@ -46,6 +47,7 @@ struct InputOptions {
   cfw::ChainSelection chain;       // --base, --tip, --fixed-base (and --lock, parsed from `locks`)
   std::vector<std::string> locks;  // --lock JOINT=VALUE
   bool strict_limits = false;
+  std::string density_directory;   // cfw run --density-out DIR
 };
 
 // --plot DIR [--plot-format F] [--plot-size WxH] on run and analyze; cfw plot has the same as
@@ -177,6 +179,29 @@ void declare_plugin_files(cfw::OutputTransaction& outputs, const cfw::PluginRegi
                            "solver " + request.solver);
 }
 
+// --density-out DIR: a .vti per link, and with --plot a figure per link in the figure directory.
+void declare_density_outputs(cfw::OutputTransaction& outputs, const InputOptions& input,
+                             const std::optional<cfw::plot::Options>& figures, const cfw::Robot& robot) {
+  if (input.density_directory.empty()) return;
+  for (const std::string& path : cfw::density_output::field_paths(input.density_directory, robot))
+    outputs.add_output(path, "--density-out", true);
+  if (figures) cfw::plot::declare_figures(outputs, *figures, cfw::density_output::figure_stems(robot), "--plot");
+}
+
+// The density figures, drawn before anything is written; an error when the model has no field.
+std::optional<cfw::plot::Figures> density_outputs(const InputOptions& input,
+                                                  const std::optional<cfw::plot::Options>& figures,
+                                                  const cfw::OptimizationRequest& request,
+                                                  const cfw::OptimizationResult& result) {
+  if (input.density_directory.empty()) return std::nullopt;
+  for (const cfw::LinkDesign& link : result.links)
+    if (!link.density)
+      throw cfw::InputError(fmt::format("--density-out: model {} gives no density field (the density model does)",
+                                        request.model));
+  if (!figures) return std::nullopt;
+  return cfw::plot::Figures(cfw::density_output::drawing(request.robot, result), *figures);
+}
+
 // What cfw run shows on the terminal while the solver works (--quiet, --verbose).
 struct Display {
   bool quiet = false, verbose = false;
@@ -230,6 +255,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
   cfw::OutputTransaction outputs;
   declare_plugin_files(outputs, registry, request);
   declare_outputs(outputs, input, figure_request, {"original.csv", "optimized.csv"});
+  declare_density_outputs(outputs, input, figure_request, request.robot);
   outputs.prepare();
 
   std::optional<cfw::Watchdog> watchdog;  // disarmed before any output is written
@@ -258,6 +284,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
     data.series.push_back(cfw::plot::series("optimized", result.optimized_history, result.moment_mode));
     figures.emplace(data, *figure_request);
   }
+  const std::optional<cfw::plot::Figures> density_figures = density_outputs(input, figure_request, request, result);
   cfw::outputs::write_then_report(
       outputs,
       [&] {
@@ -270,9 +297,15 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
                         cfw::report::reactions_csv(result.optimized_robot, request.trajectory, result.optimized_history));
         }
         if (figures) figures->write_to(outputs);
+        if (!input.density_directory.empty()) {
+          const std::vector<std::string> paths = cfw::density_output::field_paths(input.density_directory, request.robot);
+          for (std::size_t i = 0; i < paths.size(); ++i) outputs.write(paths[i], cfw::density_output::vti(*result.links[i].density));
+        }
+        if (density_figures) density_figures->write_to(outputs);
       },
       cfw::report::run_text(request, result));
   if (figures) std::fputs(figures->summary().c_str(), stdout);
+  if (density_figures) std::fputs(density_figures->summary().c_str(), stdout);
   return exit_success;
 }
 
@@ -409,6 +442,10 @@ int main(int argc, char** argv) {
                   "reported (exit 4), and a plugin call still running 2 s later ends cfw (exit 3)")
       ->check(cfw::cli::positive_number);
   add_plot_options(*run, run_plot);
+  run->add_option("--density-out", run_input.density_directory,
+                  "a density model's field per link as VTK image data (DIR/LINK.vti, ParaView); with --plot also a "
+                  "figure per link (density_LINK)")
+      ->check(cfw::outputs::non_empty_path());
   Display run_display;
   CLI::Option* quiet = run->add_flag("--quiet", run_display.quiet, "no progress line on the terminal while solving");
   run->add_flag("--verbose", run_display.verbose,

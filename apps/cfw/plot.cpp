@@ -162,13 +162,17 @@ Series csv_series(const std::string& label, const CsvTable& table, MomentMode mo
 
 // --- gnuplot script -------------------------------------------------------------------------
 
-// A gnuplot single-quoted string: nothing is special in it but the quote, written twice.
-// (A figure title is double-quoted, to end in "\n": the empty line keeps the legends below it.)
+}  // namespace
+
+// Nothing is special in a single-quoted gnuplot string but the quote, written twice. (A figure
+// title is double-quoted, to end in "\n": the empty line keeps the legends below it.)
 std::string quote(const std::string& text) {
   std::string out = "'";
   for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
+
+namespace {
 
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
 const char* colour(std::size_t series) { return kColours[series % std::size(kColours)]; }

@@ -50,6 +50,9 @@ struct Options {
 void set_format(Options& options, const std::string& format, const char* flag);
 void set_size(Options& options, const std::string& size, const char* flag);
 
+// A gnuplot single-quoted string holding `text`.
+std::string quote(const std::string& text);
+
 // gnuplot's absolute path, searched on PATH as execvp does; PlotError when there is none.
 std::string find_gnuplot();
 

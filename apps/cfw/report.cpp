@@ -162,16 +162,55 @@ json rms_json(const RmsTable& rms, MomentMode mode) {
 // The start line of the report, when the solver could not start from the robot as given.
 std::string start_text(const OptimizationResult& result) {
   if (result.start.original_in_design_space) return "";
-  return fmt::format("start       the robot as given is not a design of this model (its bounds or limits exclude "
-                     "it): the solver starts\n            from the nearest feasible design, relative inertial-parameter "
-                     "distance per link {:.4g};\n            objective there {:.4f} (the original's {:.4f})\n",
-                     fmt::join(result.start.link_distance, " "), result.start.objective, result.original_objective);
+  const std::string from = result.start.model_start
+                               ? "the model's start point"
+                               : "the nearest feasible design (its bounds or limits exclude the original)";
+  return fmt::format("start       the robot as given is not a design of this model: the solver starts from {};\n"
+                     "            per link, relative inertial-parameter distance {:.4g},\n"
+                     "            COM offset {:.4g} m, relative inertia (about the COM) difference {:.4g};\n"
+                     "            objective there {:.4f} (the original's {:.4f})\n",
+                     from, fmt::join(result.start.link_distance, " "), fmt::join(result.start.com_offset, " "),
+                     fmt::join(result.start.inertia_difference, " "), result.start.objective,
+                     result.original_objective);
 }
 
 json start_json(const OptimizationResult& result) {
   return {{"original_in_design_space", result.start.original_in_design_space},
+          {"model_start", result.start.model_start},
           {"link_distance", result.start.link_distance},
+          {"com_offset", result.start.com_offset},
+          {"inertia_difference", result.start.inertia_difference},
           {"objective", result.start.objective}};
+}
+
+// The density table of a density model's design (empty for other models).
+std::string density_text(const Robot& robot, const OptimizationResult& result) {
+  std::string out;
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const std::optional<DensityField>& field = result.links[i].density;
+    if (!field) continue;
+    if (out.empty())
+      out = fmt::format("\nDensity field per link (voxels are solid cubes; filled: density above 1e-3 of {})\n"
+                        "{:>10} {:>10} {:>9} {:>8} {:>8} {:>12} {:>10} {:>10}\n",
+                        field->density_max > 0 ? "rho_max" : "the densest voxel", "link", "region", "voxel m",
+                        "voxels", "filled", "max kg/m^3", "field kg", "kept kg");
+    out += fmt::format("{:>10} {:>10} {:>9.4g} {:>8} {:>7.1f}% {:>12.6g} {:>10.6g} {:>10.6g}\n", robot.links[i].name,
+                       field->region, field->voxel_size, field->voxel_count(), 100 * field->filled_share(),
+                       field->voxel_count() > 0 ? field->density.maxCoeff() : 0.0, field->field_mass(),
+                       field->kept_mass);
+  }
+  return out;
+}
+
+json density_json(const DensityField& field) {
+  return {{"region", field.region},
+          {"voxel_size", field.voxel_size},
+          {"voxel_count", field.voxel_count()},
+          {"filled_share", field.filled_share()},
+          {"density_max", field.density_max},
+          {"field_mass", field.field_mass()},
+          {"kept_mass", field.kept_mass},
+          {"largest_density", field.voxel_count() > 0 ? field.density.maxCoeff() : 0.0}};
 }
 
 }  // namespace
@@ -232,6 +271,7 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
                        cell(p.com.x()), cell(p.com.y()), cell(p.com.z()), cell(I(0, 0)), cell(I(1, 1)), cell(I(2, 2)),
                        cell(I(0, 1)), cell(I(1, 2)), cell(I(0, 2)));
   }
+  out += density_text(robot, result);
   out += fmt::format("\nSet-up (regressor, model, objective): {:.4f} s\n", result.setup_seconds);
   out += "Solver\n" + result.summary.full();
   out += "Certificate\n  " + result.certificate.describe() + "\n";
@@ -272,6 +312,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
                      {"triangle_inequality", link.realizability.triangle_inequality},
                      {"pseudo_inertia_psd", link.realizability.pseudo_inertia_psd},
                      {"principal_moments", to_json(Vector(link.realizability.principal_moments))}});
+    if (link.density) links.back()["density"] = density_json(*link.density);
   }
   json history = json::array();
   for (const auto& record : result.summary.history)

@@ -8,6 +8,7 @@
 namespace cfw {
 
 Model::~Model() = default;
+std::optional<DensityField> Model::density_field(const VectorRef&, Index) const { return std::nullopt; }
 Objective::~Objective() = default;
 ObjectiveFactory::~ObjectiveFactory() = default;
 Solver::~Solver() = default;

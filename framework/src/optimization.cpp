@@ -104,6 +104,32 @@ static void report_time_limit(SolverSummary& summary, const Problem& problem, do
   summary.x = problem.best_point().size() > 0 ? problem.best_point() : problem.start();
 }
 
+// z of the robot as given, for a model whose start is not it (a density model's uniform start):
+// a fresh instance of the objective on the identity parametrisation phi = x, at the original's phi.
+static double objective_of_original(const PluginRegistry& registry, const OptimizationRequest& request,
+                                    const Regressor& regressor, const std::string& objective_plugin) {
+  const Vector original = request.robot.inertial_parameters();
+  const Index n = original.size();
+  const double infinity = std::numeric_limits<double>::infinity();
+  Parametrisation identity;
+  identity.map = Matrix::Identity(n, n);
+  identity.offset = Vector::Zero(n);
+  identity.lower = Vector::Constant(n, -infinity);
+  identity.upper = Vector::Constant(n, infinity);
+  identity.linear = {Matrix(0, n), Vector(0), Vector(0), {}};
+  identity.start = original;
+  for (Index k = 0; k < n; ++k) identity.variable_names.push_back(fmt::format("phi{}", k + 1));
+  const auto objective = registry.create_objective(request.objective, request.objective_options);
+  const RegistryObjectives factory(registry);  // must outlive prepare()
+  call_plugin(objective_plugin, "use_factory", [&] { objective->use_factory(factory); });
+  const ReactionModel reactions(regressor, identity);
+  call_plugin(objective_plugin, "prepare", [&] { objective->prepare(reactions); });
+  call_plugin(objective_plugin, "update_working_set",
+              [&] { return objective->update_working_set(Problem::start_point(identity, *objective, original)); });
+  const Problem problem(identity, *objective, objective_plugin, original);
+  return problem.objective(problem.with_auxiliary_start(original));
+}
+
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   const Robot& robot = request.robot;
@@ -166,7 +192,9 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   // The original design: the model's (equimomental) start with the objective's auxiliary start,
   // not projected onto the bounds as problem.start() is for the solvers.
   const Vector original_x = problem->with_auxiliary_start(parametrisation.start);
-  const double original = problem->objective(original_x);
+  const double original = result.start.model_start_is_original
+                              ? problem->objective(original_x)
+                              : objective_of_original(registry, request, regressor, objective_plugin);
   result.start.objective = problem->objective(problem->start());
   // Solvers that keep to the time limit stop by themselves and report; a little later (10 % of
   // the limit, at most 0.5 s) cfw stops the others.
@@ -271,7 +299,13 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
       if (!std::isfinite(mass.mass) || !mass.position.allFinite())
         throw PluginError(fmt::format("{}: point_masses returned a non-finite mass or position for link {}",
                                       model_plugin, i + 1));
-    link.realizability = check_realizability(link.parameters);
+    link.density = call_plugin(model_plugin, "density_field", [&] { return model->density_field(model_x, i); });
+    if (link.density && (link.density->density.size() != static_cast<Index>(link.density->centres.size()) ||
+                         !link.density->density.allFinite() || !(link.density->voxel_size > 0)))
+      throw PluginError(fmt::format("{}: density_field returned {} densities for {} voxels of size {} for link {}",
+                                    model_plugin, link.density->density.size(), link.density->centres.size(),
+                                    link.density->voxel_size, i + 1));
+    link.realizability = check_realizability(link.parameters, realizability_size(robot.links[i]));
     result.links.push_back(std::move(link));
   }
   result.optimized_robot = robot.with_inertial_parameters(parameters);

@@ -109,6 +109,15 @@ Realizability check_realizability(const Eigen::Ref<const Parameters10>& p, doubl
   return r;
 }
 
+double realizability_size(const Link& link) {
+  if (link.geometry.empty()) return 0;
+  const Eigen::AlignedBox3d box = link.geometry.bounds();
+  double farthest = 0;
+  for (int corner = 0; corner < 8; ++corner)
+    farthest = std::max(farthest, box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)).norm());
+  return farthest;
+}
+
 std::string Realizability::describe() const {
   if (!positive_mass) return "not realizable: mass is not positive";
   const std::string moments =

@@ -90,7 +90,7 @@ namespace {
 // link of the Lynxmotion AL5D) with a note, since no solid body has exactly those parameters.
 void note_degenerate_links(Robot& robot) {
   for (const Link& link : robot.links)
-    if (const Realizability check = check_realizability(link_parameters(link.mass, link.com, link.inertia_com));
+    if (const Realizability check = check_realizability(link_parameters(link.mass, link.com, link.inertia_com), realizability_size(link));
         check.degenerate())
       robot.warnings.push_back(fmt::format("{}: link '{}' is {}", robot.source, link.name, check.describe()));
 }

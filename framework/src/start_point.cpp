@@ -73,22 +73,37 @@ Vector fit(const Parametrisation& p, const Vector& original, const Vector& scale
   return x.cwiseMin(p.upper);
 }
 
+// The largest per-link relative distance, on each link's scale, of x's parameters from the original's.
+double largest_link_distance(const Parametrisation& p, const Vector& x, const Vector& original, const Vector& scale) {
+  const Vector difference = scale.cwiseProduct(p.map * x + p.offset - original), scaled = scale.cwiseProduct(original);
+  double largest = 0;
+  for (Index at = 0; at < original.size(); at += kLinkParameters)
+    largest = std::max(largest, difference.segment<kLinkParameters>(at).norm() / scaled.segment<kLinkParameters>(at).norm());
+  return largest;
+}
+
 }  // namespace
 
 StartPoint nearest_design(const Parametrisation& p, const Vector& original) {
   StartPoint start;
   const Vector scale = parameter_scales(original);
-  start.original_in_design_space = feasible(p, p.start);
-  start.x = start.original_in_design_space ? p.start : fit(p, original, scale);
-  const Vector difference = scale.cwiseProduct(p.map * start.x + p.offset - original);
+  start.model_start_is_original = largest_link_distance(p, p.start, original, scale) <= kSameDesign;
+  start.model_start = feasible(p, p.start);
+  start.x = start.model_start ? p.start : fit(p, original, scale);
+  const Vector parameters = p.map * start.x + p.offset;
+  const Vector difference = scale.cwiseProduct(parameters - original);
   const Vector scaled = scale.cwiseProduct(original);
-  for (Index link = 0; link < original.size() / kLinkParameters; ++link)
-    start.link_distance.push_back(difference.segment<kLinkParameters>(link * kLinkParameters).norm() /
-                                  scaled.segment<kLinkParameters>(link * kLinkParameters).norm());
-  // A fit that lands on the original (a point set that holds it with non-negative masses) is it.
-  if (!start.original_in_design_space &&
-      *std::max_element(start.link_distance.begin(), start.link_distance.end()) <= kSameDesign)
-    start.original_in_design_space = feasible(p, start.x);
+  for (Index at = 0; at < original.size(); at += kLinkParameters) {
+    start.link_distance.push_back(difference.segment<kLinkParameters>(at).norm() /
+                                  scaled.segment<kLinkParameters>(at).norm());
+    const MassProperties from = mass_properties(parameters.segment<kLinkParameters>(at)),
+                         to = mass_properties(original.segment<kLinkParameters>(at));
+    start.com_offset.push_back((from.com - to.com).norm());
+    start.inertia_difference.push_back((from.inertia_com - to.inertia_com).norm() / to.inertia_com.norm());
+  }
+  // The start is the original when its parameters are (a fit may land on the original exactly).
+  start.original_in_design_space =
+      feasible(p, start.x) && *std::max_element(start.link_distance.begin(), start.link_distance.end()) <= kSameDesign;
   return start;
 }
 

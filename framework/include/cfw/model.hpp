@@ -4,6 +4,7 @@
 #include <cfw/robot.hpp>
 #include <cfw/types.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,27 @@ struct PointMass {
   Vector3 position = Vector3::Zero();  // from the link frame L_i's origin, in L_i (F_{i+1} in standard DH)
 };
 
+// A link's material as densities on a voxel grid (models whose variables are densities, e.g. the
+// density plugin): what the report, result.json and --density-out show of it.
+struct DensityField {
+  double voxel_size = 0;         // m: each voxel is a solid cube of this edge, axis-aligned in L_i
+  std::vector<Vector3> centres;  // in L_i
+  Vector density;                // kg/m^3 per voxel, for the design asked
+  double kept_mass = 0;          // kg of the link kept as given (its structure), not in the field
+  double density_max = 0;        // kg/m^3, the bound on each voxel; 0: none
+  std::string region;            // what was voxelised: "collision", "visual", "paper box", ...
+
+  Index voxel_count() const { return density.size(); }
+  double field_mass() const { return density.sum() * voxel_size * voxel_size * voxel_size; }  // kg, kept mass excluded
+  // The share of voxels holding material: density above 1e-3 of rho_max (or, unbounded, of the
+  // densest voxel); solvers leave empty voxels at round-off, not at zero.
+  double filled_share() const {
+    if (density.size() == 0) return 0;
+    const double full = density_max > 0 ? density_max : density.maxCoeff();
+    return full > 0 ? static_cast<double>((density.array() > 1e-3 * full).count()) / static_cast<double>(density.size()) : 0;
+  }
+};
+
 class Model {
  public:
   virtual ~Model();
@@ -42,6 +64,8 @@ class Model {
   virtual Parametrisation parametrise(const Robot& robot) = 0;
   // The point masses of one link for design x (empty for models without point masses).
   virtual std::vector<PointMass> point_masses(const VectorRef& x, Index link) const = 0;
+  // The density field of one link for design x (none for models without one).
+  virtual std::optional<DensityField> density_field(const VectorRef& x, Index link) const;
 };
 
 }  // namespace cfw

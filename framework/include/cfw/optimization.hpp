@@ -4,12 +4,14 @@
 
 #include <cfw/certificate.hpp>
 #include <cfw/dynamics.hpp>
+#include <cfw/model.hpp>
 #include <cfw/registry.hpp>
 #include <cfw/robot.hpp>
 #include <cfw/solver.hpp>
 #include <cfw/trajectory.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,7 @@ struct LinkDesign {
   Eigen::Matrix<double, 10, 1> parameters;
   MassProperties properties;
   std::vector<PointMass> point_masses;
+  std::optional<DensityField> density;  // density models only
   Realizability realizability;
 };
 
@@ -62,9 +65,14 @@ inline constexpr std::size_t kMaxScreeningRounds = 30;
 // after the fit.
 struct StartPoint {
   Vector x;                               // model variables
-  bool original_in_design_space = true;   // the model's start satisfies its bounds and linear rows
+  bool original_in_design_space = true;   // the start's parameters are the original's (kSameDesign)
+  bool model_start = true;                // the model's start was feasible and is used (else the fit)
+  bool model_start_is_original = true;    // the model's start has the original's parameters (kSameDesign)
   // Per link: |D (phi_start - phi_original)| / |D phi_original|, D the scaling above.
   std::vector<double> link_distance;
+  // Per link, the start's mass properties against the original's: |c_start - c| (m) and
+  // |I_start - I|_F / |I|_F of the inertias about each one's COM.
+  std::vector<double> com_offset, inertia_difference;
   double objective = 0;                   // the objective there (optimize fills it)
 };
 // Relative parameter distance below which a fitted start counts as the original itself.
@@ -82,7 +90,7 @@ SolverStatus judged_status(SolverStatus claimed, const Certificate& certificate,
 struct OptimizationResult {
   MomentMode moment_mode = MomentMode::full;  // the objective's moment option, for the RMS tables
   Robot optimized_robot;
-  double original_objective = 0;   // at the model's start point, equimomental to the original
+  double original_objective = 0;   // of the robot as given (at the model's start when that is equimomental)
   StartPoint start;                // where the solver started (objective: start.objective)
   SolverStatus solver_status = SolverStatus::failed;  // what the solver claimed; summary.status is the kernel's
   double optimized_objective = 0;  // at the solver's best point

@@ -34,7 +34,8 @@ namespace cfw {
 // limit, fault and best-point members, SolverSummary::working_set_rows.
 // Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name), OptionSpec::range
 // (declared option ranges), SolverCapabilities::reentrant and shared_state; Link and Robot
-// gained the file's joints (FileJoint, limits, mimic) and locked joints.
+// gained the file's joints (FileJoint, limits, mimic) and locked joints; Model::density_field
+// (DensityField) for density models.
 inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };

@@ -129,6 +129,8 @@ struct Realizability {
 };
 // `size` (m): the link's extent from L_i's origin when its geometry is known, else 0.
 Realizability check_realizability(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters, double size = 0);
+// The size check_realizability uses for a link: its geometry's farthest point from L_i's origin (0: none).
+double realizability_size(const Link& link);
 
 // Which serial chain of a robot file whose joints form a tree (URDF, MJCF): --base, --tip, --lock,
 // --fixed-base. Empty: the file's root, and the one chain its moving joints form.
