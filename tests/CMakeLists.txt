@@ -186,3 +186,10 @@ target_compile_definitions(test_runpath PRIVATE CFW_BUILD_DIR="${PROJECT_BINARY_
   CFW_HIJACK_LIBRARY="$<TARGET_FILE:fixture_hijack>")
 add_test(NAME runpath COMMAND test_runpath)
 add_dependencies(test_runpath cfw_cli fixture_hijack ${cfw_plugin_targets})
+
+# The density model: its parametrisation, optima against eightpoint, and every file a run writes
+# (the written URDF through MuJoCo's compiler: test-only use of libmujoco).
+add_executable(test_density test_density.cpp)
+target_link_libraries(test_density PRIVATE cfw_test_main nlohmann_json::nlohmann_json cfw_mujoco)
+add_test(NAME density COMMAND test_density)
+add_dependencies(test_density cfw_cli cfw_model_density cfw_model_eightpoint cfw_objective_rms cfw_solver_ipopt)

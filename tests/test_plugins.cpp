@@ -25,7 +25,7 @@ TEST_CASE("plugins: the shipped plugins are found beside libcfw, with their opti
     CHECK(entry.file.find("cfw_" + to_string(entry.info.kind) + "_" + entry.info.name + ".so") != std::string::npos);
   }
   // Every plugin built from plugins/, in search order (kind, then name).
-  CHECK(names == std::vector<std::string>{"model/cloud", "model/counterweight", "model/eightpoint", "model/fourpoint",
+  CHECK(names == std::vector<std::string>{"model/cloud", "model/counterweight", "model/density", "model/eightpoint", "model/fourpoint",
                                           "model/sevenpoint", "objective/harmonic", "objective/max", "objective/rms",
                                           "objective/sum", "objective/torque", "solver/ipopt", "solver/nlopt"});
   CHECK(registry.find(PluginKind::solver, "ipopt").info.native_option_prefix == "ipopt");

@@ -271,6 +271,39 @@ TEST_CASE("urdf: cfw run --urdf-out writes the realizable optimum, and cfw analy
   }
 }
 
+TEST_CASE("urdf: every model's non-negative design written by --urdf-out is read back by cfw analyze with its reactions") {
+  // Non-negative point masses pile onto few vertices: points, lines and laminas, which the verdict
+  // calls degenerate (accepted), never "not realizable" by round-off. Signed designs are excepted:
+  // they are not realizable, and cfw analyze refuses them.
+  const std::vector<std::pair<std::string, std::string>> models{
+      {"sevenpoint", "nonnegative=true"},
+      {"eightpoint", "nonnegative=true"},
+      {"fourpoint", "nonnegative=true"},
+      {"cloud", "nonnegative=true --model-opt points=" + test::source_path("plugins/models/cloud/puma560_grid.yaml")},
+      {"counterweight", "mounts=" + test::source_path("plugins/models/counterweight/puma560_mounts.yaml")}};
+  for (const auto& [model, options] : models) {
+    INFO(model);
+    const auto dir = test::fresh_directory("urdf_out_" + model);
+    const test::CommandResult run =
+        test::run_cli("run --model " + model + " --model-opt " + options + " --objective rms --solver ipopt --urdf-out '" +
+                      (dir / "design.urdf").string() + "' --output '" + (dir / "result.json").string() + "' --quiet");
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    const test::CommandResult analyze = test::run_cli("analyze --robot '" + (dir / "design.urdf").string() +
+                                                      "' --output '" + (dir / "analysis.json").string() + "'");
+    INFO(analyze.output);
+    REQUIRE(analyze.exit_code == 0);
+    const nlohmann::json result = test::read_json(dir / "result.json"), analysis = test::read_json(dir / "analysis.json");
+    for (Index j = 0; j < 6; ++j) {
+      CHECK(analysis["rms"]["force"][j].get<double>() ==
+            doctest::Approx(result["optimized"]["rms"]["force"][j].get<double>()).epsilon(1e-12));
+      CHECK(analysis["rms"]["moment"][j].get<double>() ==
+            doctest::Approx(result["optimized"]["rms"]["moment"][j].get<double>()).epsilon(1e-12));
+    }
+    for (const nlohmann::json& link : result["optimized"]["links"]) CHECK(link["realizable"].get<bool>());
+  }
+}
+
 namespace {
 
 std::string read_text(const std::string& relative) {

@@ -1,8 +1,10 @@
-// Density model (issue 13): each link's mass is material inside a region of its frame, and the
-// design variables are the densities rho (kg/m^3) of the region's voxels. Each voxel is a solid
-// cube of edge h at its centre c, so its ten inertial parameters are rho h^3 (those of a unit
-// point mass at c, plus h^2/6 on each moment of inertia): phi is linear in rho, the problem stays
-// convex, and every design with rho >= 0 is a real body (a union of solid cubes).
+// Density model (issue 13): each link's mass is material inside a region of its frame, at a density
+// rho (kg/m^3) per voxel of the region. Each voxel is a solid cube of edge h at its centre c, so its
+// ten inertial parameters are rho h^3 (those of a unit point mass at c, plus h^2/6 on each moment
+// of inertia): phi is linear in rho, the problem stays convex, and every design with rho >= 0 is a
+// real body (a union of solid cubes). The solver's variable for a voxel is its mass rho h^3 (kg):
+// the same design, on the scale of the point models' masses, where the bounds, rows and the
+// certificate's tolerances are in kg rather than in kg/m^3 times h^3 ~ 1e-6 (which did not certify).
 //
 // Region: the link's geometry (URDF <collision>/<visual>, YAML `geometry:`), or the paper's box
 // (the seven-point model's, eqs. 11-13) for robots without geometry. A share `keep` of the link
@@ -29,11 +31,11 @@ using cfw::Index;
 using cfw::Vector;
 using cfw::Vector3;
 
-// The ten parameters of a solid cube of edge h and unit density centred at c, about L_i's origin.
+// The ten parameters of a solid cube of edge h and unit mass centred at c, about L_i's origin.
 cfw::point_set::LinkParameters unit_voxel_parameters(const Vector3& centre, double h) {
   cfw::point_set::LinkParameters p = cfw::point_set::unit_point_parameters(centre);
   p.segment<3>(4).array() += h * h / 6;  // the cube's own moments about its centre: m h^2 / 6
-  return p * (h * h * h);
+  return p;
 }
 
 std::vector<cfw::OptionSpec> density_options() {
@@ -96,7 +98,7 @@ class DensityModel final : public cfw::Model {
     entries.reserve(static_cast<std::size_t>(nx) * cfw::kLinkParameters);
     p.offset = Vector::Zero(n * cfw::kLinkParameters);
     p.lower = Vector::Zero(nx);
-    p.upper = Vector::Constant(nx, density_max_ > 0 ? density_max_ : infinity);
+    p.upper.resize(nx);
     p.linear.matrix = cfw::Matrix::Zero(n, nx);
     p.linear.lower.resize(n);
     p.linear.upper.resize(n);
@@ -110,7 +112,7 @@ class DensityModel final : public cfw::Model {
         const auto parameters = unit_voxel_parameters(grid.centres[v], h);
         for (Index k = 0; k < cfw::kLinkParameters; ++k)
           entries.emplace_back(i * cfw::kLinkParameters + k, column, parameters[k]);
-        p.variable_names.push_back(fmt::format("{}.rho{}", link.name, v + 1));
+        p.variable_names.push_back(fmt::format("{}.voxel{}", link.name, v + 1));
       }
       const auto original = cfw::link_parameters(link.mass, link.com, link.inertia_com);
       p.offset.segment<10>(i * cfw::kLinkParameters) = keep_ * original;
@@ -123,11 +125,13 @@ class DensityModel final : public cfw::Model {
             "rho_max = {} kg/m^3: {:.6g} kg would need a density of {:.6g} kg/m^3 (raise rho_max, lower "
             "mass_min_factor, or keep more of the link)",
             link.name, regions_[i].origin, grid.centres.size(), h, volume, density_max_, least, least / volume));
-      p.linear.matrix.block(i, first_[i], 1, first_[i + 1] - first_[i]).setConstant(cell);
+      const Index count = first_[i + 1] - first_[i];
+      p.upper.segment(first_[i], count).setConstant(density_max_ > 0 ? density_max_ * cell : infinity);
+      p.linear.matrix.block(i, first_[i], 1, count).setOnes();
       p.linear.lower[i] = least;
       p.linear.upper[i] = mass_max_factor_ * link.mass - kept;
       p.linear.names.push_back(fmt::format("{} total mass", link.name));
-      p.start.segment(first_[i], first_[i + 1] - first_[i]).setConstant((1 - keep_) * link.mass / volume);
+      p.start.segment(first_[i], count).setConstant((1 - keep_) * link.mass / static_cast<double>(count));
     }
     // Built sparse (10 entries per column); the kernel's map is dense today.
     Eigen::SparseMatrix<double> map(n * cfw::kLinkParameters, nx);
@@ -143,7 +147,7 @@ class DensityModel final : public cfw::Model {
     cfw::DensityField field;
     field.voxel_size = grid.size;
     field.centres = grid.centres;
-    field.density = x.segment(first_.at(link), first_.at(link + 1) - first_.at(link));
+    field.density = x.segment(first_.at(link), first_.at(link + 1) - first_.at(link)) / (grid.size * grid.size * grid.size);
     field.kept_mass = keep_ * original_masses_.at(static_cast<std::size_t>(link));
     field.density_max = density_max_;
     field.region = regions_.at(static_cast<std::size_t>(link)).origin;
