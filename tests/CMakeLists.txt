@@ -62,7 +62,7 @@ add_dependencies(test_plugins fixture_wrong_api fixture_no_descriptor fixture_ov
   cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 add_dependencies(test_cli cfw_cli fixture_wrong_api fixture_no_descriptor ${cfw_loading_fixtures} cfw_model_sevenpoint
   cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
-add_dependencies(test_bad_inputs cfw_cli ${cfw_loading_fixtures} cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+add_dependencies(test_bad_inputs cfw_cli ${cfw_loading_fixtures} cfw_model_sevenpoint cfw_model_cloud cfw_model_density cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 add_dependencies(test_plot cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt)
 add_dependencies(test_optimization cfw_model_sevenpoint cfw_objective_rms cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt
   fixture_bounds_only)

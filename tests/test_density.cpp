@@ -137,7 +137,7 @@ TEST_CASE("density: each voxel is a solid cube, phi is linear in the densities, 
 }
 
 TEST_CASE("density: the start is a uniform density, and the report says how far it is from the original") {
-  const OptimizationResult r = solve("density", {{"region", "paper_box"}, {"resolution", "0.12"}});
+  const OptimizationResult r = solve("density", {{"region", "paper_box"}, {"resolution", "0.25"}});
   REQUIRE(r.summary.status == SolverStatus::converged);
   CHECK_FALSE(r.start.original_in_design_space);
   CHECK(r.start.model_start);
@@ -157,7 +157,7 @@ TEST_CASE("density: on the paper's box the optimum is within the discretisation 
   // The bound: eightpoint's optimal vertex masses, each moved into the voxel nearest its vertex
   // (a solid cube there), is a design of the density model; its z, by direct Newton-Euler, less
   // eightpoint's z is the discretisation's cost (docs/density.md).
-  const double resolution = 0.06;
+  const double resolution = 0.15;
   const OptimizationResult eight = solve("eightpoint", {{"nonnegative", "true"}});
   const auto model = PluginRegistry().create_model("density", {{"region", "paper_box"}, {"resolution", fmt::format("{}", resolution)}});
   const Robot robot = default_robot();
@@ -189,22 +189,25 @@ TEST_CASE("density: on the paper's box the optimum is within the discretisation 
 }
 
 TEST_CASE("density: with a finite rho_max, z rises monotonically as rho_max falls") {
-  // The uniform start's densities of the paper's boxes at 0.12 m, and bounds down towards them.
-  double previous = 0;
-  for (const char* rho_max : {"0", "3000", "1000", "400"}) {
+  // At 0.25 m the optimum's densest voxel holds about 500 kg/m^3 and the least density that holds
+  // every link's mass is 72 kg/m^3 (link2: 15.8 kg in 14 voxels): bounds from none down towards it.
+  double previous = 0, unbounded = 0;
+  for (const std::string rho_max : {"0", "400", "200", "100"}) {
     INFO("rho_max " << rho_max);
-    const OptimizationResult r = solve("density", {{"region", "paper_box"}, {"resolution", "0.12"}, {"rho_max", rho_max}});
+    const OptimizationResult r = solve("density", {{"region", "paper_box"}, {"resolution", "0.25"}, {"rho_max", rho_max}});
     REQUIRE(r.summary.status == SolverStatus::converged);
     MESSAGE("rho_max " << rho_max << ": z " << r.optimized_objective);
     CHECK(r.optimized_objective >= previous * (1 - 1e-7));
     previous = r.optimized_objective;
+    if (unbounded == 0) unbounded = previous;
     for (const LinkDesign& link : r.links) {
       REQUIRE(link.density);
-      if (std::string(rho_max) != "0") CHECK(link.density->density.maxCoeff() <= std::stod(rho_max) * (1 + 1e-7));
+      if (rho_max != "0") CHECK(link.density->density.maxCoeff() <= std::stod(rho_max) * (1 + 1e-7));
       CHECK(link.realizability.realizable());
       CHECK_FALSE(link.realizability.degenerate());
     }
   }
+  CHECK(previous > 1.01 * unbounded);  // the bounds bite
 }
 
 TEST_CASE("density: keep holds a share of each link as given and places the rest") {
@@ -245,7 +248,7 @@ TEST_CASE("density: a run on a real arm writes the fields, figures and URDF, rea
   const std::string robot = test::source_path("tests/data/example-robot-data/bravo7_no_ee.urdf");
   const test::CommandResult run = test::run_cli(
       "run --robot '" + robot + "' --package-path '" + kBravoPackage +
-      "' --model density --model-opt resolution=0.03 --objective rms --solver ipopt --urdf-out '" + (dir / "d.urdf").string() +
+      "' --model density --model-opt resolution=0.05 --objective rms --solver ipopt --urdf-out '" + (dir / "d.urdf").string() +
       "' --output '" + (dir / "result.json").string() + "' --density-out '" + (dir / "fields").string() +
       "' --plot '" + (dir / "figs").string() + "' --plot-format png --quiet");
   INFO(run.output);
