@@ -63,6 +63,7 @@ std::vector<Case> in_tree_cases(const PluginRegistry& registry) {
     if (c.name == "cloud") c.options = {{"points", cloud_points(default_robot())}};
     if (c.name == "counterweight")
       c.options = {{"mounts", test::source_path("plugins/models/counterweight/puma560_mounts.yaml")}, {"budget", "2"}};
+    if (c.name == "density") c.options = {{"region", "paper_box"}, {"resolution", "0.25"}};
     if (c.name == "sum") c.options = {{"terms", has("max") ? "rms:1,max:0.5" : "rms:1"}};
     cases.push_back(c);
   }

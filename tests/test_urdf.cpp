@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <fstream>
 
 using namespace cfw;
@@ -274,18 +275,20 @@ TEST_CASE("urdf: cfw run --urdf-out writes the realizable optimum, and cfw analy
 TEST_CASE("urdf: every model's non-negative design written by --urdf-out is read back by cfw analyze with its reactions") {
   // Non-negative point masses pile onto few vertices: points, lines and laminas, which the verdict
   // calls degenerate (accepted), never "not realizable" by round-off. Signed designs are excepted:
-  // they are not realizable, and cfw analyze refuses them.
-  const std::vector<std::pair<std::string, std::string>> models{
-      {"sevenpoint", "nonnegative=true"},
-      {"eightpoint", "nonnegative=true"},
-      {"fourpoint", "nonnegative=true"},
-      {"cloud", "nonnegative=true --model-opt points=" + test::source_path("plugins/models/cloud/puma560_grid.yaml")},
-      {"counterweight", "mounts=" + test::source_path("plugins/models/counterweight/puma560_mounts.yaml")}};
-  for (const auto& [model, options] : models) {
+  // they are not realizable, and cfw analyze refuses them. On the UR5 the point models' optima put
+  // links on points and lines (the old verdict refused the forearm: "-6.2e-19 ... not positive definite").
+  const std::string ur5 = "--robot " + test::source_path("data/robots/ur5.yaml");
+  const std::vector<std::array<std::string, 3>> models{
+      {"sevenpoint", "nonnegative=true", ur5},
+      {"eightpoint", "nonnegative=true", ur5},
+      {"fourpoint", "nonnegative=true", ur5},
+      {"cloud", "nonnegative=true --model-opt points=" + test::source_path("plugins/models/cloud/puma560_grid.yaml"), ""},
+      {"counterweight", "budget=5 --model-opt mounts=" + test::source_path("plugins/models/counterweight/puma560_mounts.yaml"), ""}};
+  for (const auto& [model, options, robot] : models) {
     INFO(model);
     const auto dir = test::fresh_directory("urdf_out_" + model);
     const test::CommandResult run =
-        test::run_cli("run --model " + model + " --model-opt " + options + " --objective rms --solver ipopt --urdf-out '" +
+        test::run_cli("run " + robot + " --model " + model + " --model-opt " + options + " --objective rms --solver ipopt --urdf-out '" +
                       (dir / "design.urdf").string() + "' --output '" + (dir / "result.json").string() + "' --quiet");
     INFO(run.output);
     REQUIRE(run.exit_code == 0);

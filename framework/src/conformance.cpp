@@ -425,10 +425,18 @@ Report check_model(const std::string& plugin, Model& model, const Robot& robot, 
 
   guarded(report, plugin, "values", "the kernel's validate()", [&] { validate(p); });
   if (!report.passed()) return report;
-  // The start point is the original robot: map * start + offset reproduces its parameters.
+  // The start point is the original robot: map * start + offset reproduces its parameters. A
+  // density model starts from a uniform density instead (docs/density.md), within its bounds; the
+  // kernel evaluates the original's z on its own parameters then.
   const Vector original = robot.inertial_parameters();
   const Vector at_start = p.map * p.start + p.offset;
-  for (Index i = 0; i < n; ++i) {
+  std::optional<DensityField> field;
+  guarded(report, plugin, "values", "density_field(start, 0)", [&] { field = model.density_field(p.start, 0); });
+  if (field) {
+    if ((p.start.array() < p.lower.array()).any() || (p.start.array() > p.upper.array()).any())
+      report.add(plugin, "values", "a density model's start point must lie within its bounds");
+  }
+  for (Index i = 0; i < n && !field; ++i) {
     const auto a = at_start.segment<kLinkParameters>(i * kLinkParameters);
     const auto b = original.segment<kLinkParameters>(i * kLinkParameters);
     const double error = (a - b).norm() / std::max(b.norm(), 1e-300);
