@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <iterator>
 #include <sys/stat.h>
 #include <numbers>
 
@@ -95,6 +96,17 @@ TEST_CASE("cli: analyze writes the documented JSON") {
   CHECK(json["rms"]["moment"][4].get<double>() == doctest::Approx(0.1116).epsilon(1e-3));
   CHECK(json["rms"]["moment_constraint"][4].get<double>() == doctest::Approx(0.096).epsilon(1e-2));
   CHECK(fs::exists(dir / "reactions.csv"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli: analyze --mjcf-out, run from the repository root as the README says, regenerates puma560.xml") {
+  const fs::path dir = test::fresh_directory("cli_mjcf_out");
+  const test::CommandResult r = test::run_shell("cd " + quoted(fs::path(test::source_path(""))) + " && '" + CFW_CLI +
+                                                "' analyze --robot data/robots/puma560.yaml --mjcf-out " +
+                                                quoted(dir / "puma560.xml") + " 2>&1");
+  REQUIRE(r.exit_code == 0);
+  std::ifstream written(dir / "puma560.xml"), committed(test::source_path("data/robots/puma560.xml"));
+  CHECK(std::string(std::istreambuf_iterator<char>(written), {}) == std::string(std::istreambuf_iterator<char>(committed), {}));
   fs::remove_all(dir);
 }
 

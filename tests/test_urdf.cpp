@@ -2,6 +2,7 @@
 
 #include <cfw/dynamics.hpp>
 #include <cfw/error.hpp>
+#include <cfw/mjcf.hpp>
 #include <cfw/urdf.hpp>
 
 #include <doctest/doctest.h>
@@ -193,9 +194,6 @@ TEST_CASE("urdf: trees, loops, unsupported joints and unphysical links are refus
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="base"/><child link="a"/></joint>
 )"), "loop.urdf"),
                        doctest::Contains("loop.urdf:5: link 'a' is the child of joints 'j1' and 'j2': a closed loop"), InputError);
-  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint>
-  <link name="b">)" + kMovingLink + "</link>\n"), "float.urdf"),
-                       doctest::Contains("float.urdf:6: joint 'free' is floating"), InputError);
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(R"(  <link name="base"/>
   <joint name="j1" type="continuous"><parent link="base"/><child link="a"/></joint>
   <link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link>
@@ -400,14 +398,30 @@ TEST_CASE("urdf: the files people have: xacro, empty, nameless, missing and plac
   <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
   <link name="a">)" + kMovingLink + "</link>\n";
   CHECK_THROWS_WITH_AS(parse_urdf(" \n\t\n", "empty.urdf"), "empty.urdf: empty file: expected a URDF <robot> element", InputError);
-  CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"r\">\n"
+  // Xacro is known by its namespace, whatever the prefix: its elements, or with it declared ${...}
+  // and $(...) in attributes.
+  const std::string ns = "\"http://www.ros.org/wiki/xacro\"";
+  CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<robot xmlns:xacro=" + ns + " name=\"r\">\n"
                                   "  <xacro:include filename=\"arm.xacro\"/>\n</robot>\n", "arm.urdf.xacro"),
-                       "arm.urdf.xacro:3: a xacro file (<xacro:...): expand it with xacro first (xacro FILE > robot.urdf)",
+                       "arm.urdf.xacro:3: a xacro file (<xacro:include>, a xacro element): expand it with xacro first "
+                       "(xacro FILE > robot.urdf)",
                        InputError);
-  CHECK_THROWS_WITH_AS(parse_urdf("<robot xmlns:xacro=\"x\" name=\"r\">\n<link name=\"${prefix}base\"/></robot>", "p.urdf"),
-                       doctest::Contains("p.urdf:2: a xacro file (${...): expand it with xacro first"), InputError);
-  // xacro's own output keeps the namespace declaration (kinova.urdf does): that alone is fine.
-  CHECK_NOTHROW(parse_urdf("<robot xmlns:xacro=\"x\" name=\"r\">\n" + arm + "</robot>", "expanded.urdf"));
+  CHECK_THROWS_WITH_AS(parse_urdf("<robot xmlns:x=" + ns + " name=\"r\">\n" + arm + "  <x:macro name=\"m\"/>\n</robot>", "x.urdf"),
+                       doctest::Contains("x.urdf:5: a xacro file (<x:macro>, a xacro element)"), InputError);
+  CHECK_THROWS_WITH_AS(parse_urdf("<robot xmlns:xacro=" + ns + " name=\"r\">\n<link name=\"${prefix}base\"/></robot>", "p.urdf"),
+                       "p.urdf:2: a xacro file (name=\"${prefix}base\", a xacro expression): expand it with xacro first "
+                       "(xacro FILE > robot.urdf)",
+                       InputError);
+  CHECK_THROWS_WITH_AS(parse_urdf("<robot xmlns:xacro=" + ns + " name=\"r\">\n" + arm +
+                                      "<link name=\"tool\"><visual><geometry><mesh filename=\"$(find arm)/tool.stl\"/>"
+                                      "</geometry></visual></link></robot>", "find.urdf"),
+                       doctest::Contains("find.urdf:5: a xacro file (filename=\"$(find arm)/tool.stl\""), InputError);
+  // xacro's own output keeps the namespace declaration (kinova.urdf does): that alone is fine, and so
+  // is "${" or "<xacro:" in a comment of a plain URDF.
+  CHECK_NOTHROW(parse_urdf("<robot xmlns:xacro=" + ns + " name=\"r\">\n" + arm + "</robot>", "expanded.urdf"));
+  CHECK_NOTHROW(parse_urdf("<robot name=\"r\">\n  <!-- generated from arm.xacro: ${prefix} was '', <xacro:arm/> -->\n" + arm +
+                           "</robot>", "comment.urdf"));
+  CHECK_NOTHROW(load_robot(test::source_path("tests/data/example-robot-data/kinova.urdf")));
   CHECK_THROWS_WITH_AS(parse_urdf("<?xml version=\"1.0\"?>\n<robot>\n" + arm + "</robot>\n", "nameless.urdf"),
                        "nameless.urdf:2: the <robot> element has no name attribute: URDF requires one, e.g. <robot name=\"arm\">",
                        InputError);
@@ -449,12 +463,17 @@ TEST_CASE("urdf: the files people have: xacro, empty, nameless, missing and plac
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm + R"(  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/><mimic joint="j9"/></joint>
   <link name="b">)" + kMovingLink + "</link>\n"), "lost.urdf"),
                        doctest::Contains("lost.urdf:6: joint 'j2' on the chain mimics 'j9', which is not on the chain"), InputError);
-  // A floating root is welded with --fixed-base: the same as a fixed joint there.
+  // A floating root is refused, or welded with --fixed-base: the same as a fixed joint there.
   const std::string flying = R"(  <link name="world"/>
   <joint name="fly" type="floating"><parent link="world"/><child link="base"/><origin xyz="1 2 3" rpy="0.1 0.2 0.3"/></joint>
 )" + arm;
   CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(flying), "fly.urdf"),
-                       doctest::Contains("fly.urdf:4: joint 'fly' is floating: cfw analyses fixed-base arms; --fixed-base welds it"),
+                       "fly.urdf:4: joint 'fly' is floating and on the chain: cfw analyses fixed-base arms; --fixed-base "
+                       "welds it at its <origin>",
+                       InputError);
+  ChainSelection to_a;
+  to_a.tip = "a";
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(flying), "fly.urdf", to_a), doctest::Contains("fly.urdf:4: joint 'fly' is floating and on the chain"),
                        InputError);
   ChainSelection weld;
   weld.fixed_base = true;
@@ -466,12 +485,45 @@ TEST_CASE("urdf: the files people have: xacro, empty, nameless, missing and plac
   CHECK(welded.locked[0].reason == "--fixed-base: welded at its origin");
 }
 
+TEST_CASE("urdf: floating and planar joints off the chain are locked at their origin, like other joints off it") {
+  // A tool on a floating joint and a planar one below the last link, and an object floating beside
+  // the arm: each held at its <origin>, so the arm equals the same file with fixed joints there.
+  const std::string arm = R"(  <link name="base"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/></joint>
+  <link name="a">)" + kMovingLink + R"(</link>
+  <joint name="tool_mount" type="floating"><parent link="a"/><child link="tool"/><origin xyz="0.3 0 0.1" rpy="0.2 0 0"/></joint>
+  <link name="tool"><inertial><origin xyz="0 0 0.2"/><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.15"/></inertial></link>
+  <joint name="slider" type="planar"><parent link="tool"/><child link="pad"/><origin xyz="0 0.1 0"/><axis xyz="0 0 1"/></joint>
+  <link name="pad"><inertial><mass value="0.5"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint name="box_free" type="floating"><parent link="base"/><child link="box"/><origin xyz="1 0 0"/></joint>
+  <link name="box">)" + kMovingLink + "</link>\n";
+  const Robot robot = parse_urdf(urdf_text(arm), "tool.urdf");
+  REQUIRE(robot.joint_count() == 1);
+  CHECK(robot.links[0].file_joint.merged == std::vector<std::string>{"tool", "pad"});
+  REQUIRE(robot.locked.size() == 3);
+  for (const LockedJoint& locked : robot.locked) CHECK(locked.reason == "off the chain: held at its origin");
+  std::string fixed = arm;
+  replace_once(fixed, "name=\"tool_mount\" type=\"floating\"", "name=\"tool_mount\" type=\"fixed\"");
+  replace_once(fixed, "type=\"planar\"", "type=\"fixed\"");
+  replace_once(fixed, "name=\"box_free\" type=\"floating\"", "name=\"box_free\" type=\"fixed\"");
+  check_same_reactions(robot, parse_urdf(urdf_text(fixed), "fixed.urdf"), true);
+  // With --tip, the same: only the joints between --base and --tip are the chain.
+  ChainSelection to_a;
+  to_a.tip = "a";
+  check_same_reactions(robot, parse_urdf(urdf_text(arm), "tool.urdf", to_a), true);
+  // --tip through a floating joint: on the chain, refused.
+  ChainSelection to_tool;
+  to_tool.tip = "tool";
+  CHECK_THROWS_WITH_AS(parse_urdf(urdf_text(arm), "tool.urdf", to_tool),
+                       doctest::Contains("tool.urdf:6: joint 'tool_mount' is floating and on the chain"), InputError);
+}
+
 TEST_CASE("mjcf: the PUMA as MJCF, compiled by MuJoCo, gives the YAML's and the URDF's reactions") {
   const Robot native = load_robot(test::source_path("data/robots/puma560.yaml"));
   const Robot urdf = load_robot(test::source_path("data/robots/puma560.urdf"));
   const Robot mjcf = load_robot(test::source_path("data/robots/puma560.xml"));
   REQUIRE(mjcf.joint_count() == 6);
-  CHECK(mjcf.name == "PUMA 560 (MJCF)");
+  CHECK(mjcf.name == native.name);
   CHECK(mjcf.source == test::source_path("data/robots/puma560.xml"));
   CHECK(mjcf.links[3].file_joint.name == "joint4");
   CHECK(mjcf.links[3].file_joint.type == "hinge");
@@ -484,6 +536,43 @@ TEST_CASE("mjcf: the PUMA as MJCF, compiled by MuJoCo, gives the YAML's and the 
   CHECK(test::relative_difference(a.moment, b.moment) < 1e-12);
   // --urdf-out for an MJCF robot: a URDF written from the placements, read back to the same arm.
   check_same_reactions(mjcf, parse_urdf(to_urdf(mjcf), "written.urdf"), true);
+  // The committed file is what --mjcf-out writes from the YAML (README: the command, from the root).
+  Robot relative = native;
+  relative.source = "data/robots/puma560.yaml";
+  CHECK(to_mjcf(relative) == read_text("data/robots/puma560.xml"));
+}
+
+TEST_CASE("mjcf: --mjcf-out writes any robot so that MuJoCo compiles it to the same arm") {
+  const auto dir = test::fresh_directory("mjcf_out");
+  const auto round_trip = [&](const Robot& robot, const std::string& name) {
+    test::write_file(dir / name, to_mjcf(robot));
+    return load_robot((dir / name).string());
+  };
+  // Random arms with rotated, non-diagonal inertias and prismatic joints: the same reactions,
+  // component by component (the bodies sit at the joint frames).
+  for (const unsigned seed : {1u, 2u}) {
+    const Robot robot = test::random_robot(5, seed, true);
+    const Robot back = round_trip(robot, fmt::format("random{}.xml", seed));
+    check_same_reactions(robot, back, true);
+    for (Index i = 0; i < robot.joint_count(); ++i) CHECK(back.links[i].joint == robot.links[i].joint);
+  }
+  // A URDF arm with limits, a merged tool and a mimic joint: limits as ranges, the mimic as a joint
+  // equality (MuJoCo's; cfw's reader leaves it out, so the follower is a joint of its own there).
+  const Robot urdf = parse_urdf(urdf_text(R"(  <link name="base"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 1"/><origin xyz="0 0 0.3" rpy="0.1 0.2 0.3"/><limit lower="-1" upper="2" effort="1" velocity="3"/></joint>
+  <link name="a"><inertial><origin xyz="0.1 0.2 0" rpy="0.3 0 0.5"/><mass value="2"/><inertia ixx="0.1" ixy="0.01" ixz="0" iyy="0.2" iyz="0.02" izz="0.15"/></inertial></link>
+  <joint name="tool" type="fixed"><parent link="a"/><child link="t"/><origin xyz="0.5 0 0"/></joint>
+  <link name="t">)" + kMovingLink + R"(</link>
+  <joint name="j2" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="0" upper="0.2" effort="1" velocity="1"/><mimic joint="j1" multiplier="0.1" offset="0.05"/></joint>
+  <link name="b">)" + kMovingLink + "</link>\n"), "arm.urdf");
+  const std::string text = to_mjcf(urdf);
+  CHECK(text.find(R"(<joint joint1="j2" joint2="j1" polycoef="0.05 0.1 0 0 0"/>)") != std::string::npos);
+  const Robot back = round_trip(urdf, "arm.xml");
+  check_same_reactions(urdf, back, true);
+  CHECK(back.links[0].file_joint.limits.lower == -1);
+  CHECK(back.links[0].file_joint.limits.upper == 2);
+  CHECK(back.links[1].file_joint.limits.upper == 0.2);
+  CHECK(back.links[1].file_joint.name == "j2");
 }
 
 TEST_CASE("mjcf: joints, anchors, ranges, gravity and the joints cfw cannot take") {
@@ -534,19 +623,35 @@ TEST_CASE("mjcf: joints, anchors, ranges, gravity and the joints cfw cannot take
   // A free root (a mobile or flying base): refused, or welded at its compiled pose with --fixed-base.
   const std::string flying = write("fly.xml", R"(<body name="base" pos="1 2 3"><freejoint name="float"/>)" + inertial +
                                                   R"(<body name="a"><joint name="h" axis="0 0 1"/>)" + inertial + "</body></body>");
-  CHECK_THROWS_WITH_AS(load_robot(flying), doctest::Contains("joint 'float' is floating: cfw analyses fixed-base arms; --fixed-base welds it"),
+  CHECK_THROWS_WITH_AS(load_robot(flying),
+                       doctest::Contains("joint 'float' is floating and on the chain: cfw analyses fixed-base arms; "
+                                         "--fixed-base welds it"),
                        InputError);
   ChainSelection weld;
   weld.fixed_base = true;
   const Robot welded = load_robot(flying, weld);
   CHECK(welded.joint_count() == 1);
   CHECK((welded.links[0].joint_placement.translation - Vector3(1, 2, 3)).norm() < 1e-15);
-  // A ball joint on the chain is refused; off the chain (below --tip) it is held at its compiled pose.
-  const std::string ball = write("ball.xml", R"(<body name="a"><joint name="h" axis="0 0 1"/>)" + inertial +
-                                                 R"(<body name="wrist"><joint name="spherical" type="ball"/>)" + inertial + "</body></body>");
-  CHECK_THROWS_WITH_AS(load_robot(ball), doctest::Contains("joint 'spherical' is floating"), InputError);
-  ChainSelection tip;
-  tip.tip = "a";
-  tip.fixed_base = true;
-  CHECK(load_robot(ball, tip).links[0].file_joint.merged == std::vector<std::string>{"wrist"});
+  // Ball and free joints off the chain are held at their compiled pose: a ball-jointed wrist body
+  // below the last hinge and a free object beside the arm; the same as the file without those joints.
+  const std::string wrist = R"(<body name="wrist" pos="0.2 0 0.1" quat="0.8 0.6 0 0">SPHERICAL)" + inertial + "</body>";
+  const std::string object = R"(<body name="object" pos="1 0 0">FREE<inertial pos="0 0 0" mass="3" diaginertia="0.1 0.1 0.1"/></body>)";
+  const auto with_joints = [&](const std::string& spherical, const std::string& free) {
+    std::string body = R"(<body name="a"><joint name="h" axis="0 1 0"/>)" + inertial + wrist + "</body>" + object;
+    replace_once(body, "SPHERICAL", spherical);
+    replace_once(body, "FREE", free);
+    return body;
+  };
+  const Robot held = load_robot(write("ball.xml", with_joints(R"(<joint name="spherical" type="ball"/>)", R"(<freejoint name="loose"/>)")));
+  REQUIRE(held.joint_count() == 1);
+  CHECK(held.links[0].file_joint.merged == std::vector<std::string>{"wrist"});
+  REQUIRE(held.locked.size() == 2);
+  CHECK(held.locked[0].reason == "off the chain: held at its origin");
+  check_same_reactions(held, load_robot(write("welded.xml", with_joints("", ""))), true);
+  // A ball joint on the chain (here between two hinges) is refused.
+  const std::string ball_on_chain = write("ball_chain.xml", R"(<body name="a"><joint name="h" axis="0 0 1"/>)" + inertial +
+                                                              R"(<body name="b"><joint name="spherical" type="ball"/>)" + inertial +
+                                                              R"(<body name="c"><joint name="h2" axis="0 1 0"/>)" + inertial +
+                                                              "</body></body></body>");
+  CHECK_THROWS_WITH_AS(load_robot(ball_on_chain), doctest::Contains("joint 'spherical' is floating and on the chain"), InputError);
 }

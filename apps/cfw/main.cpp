@@ -10,6 +10,7 @@
 #include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
+#include <cfw/mjcf.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/urdf.hpp>
 #include <cfw/registry.hpp>
@@ -40,7 +41,7 @@ enum ExitCode : int {
 constexpr double kWatchdogGrace = 2.0;
 
 struct InputOptions {
-  std::string robot, trajectory, output, csv_directory, urdf_output;
+  std::string robot, trajectory, output, csv_directory, urdf_output, mjcf_output;
   std::vector<std::string> plugin_path;
   bool allow_untrusted_plugins = false;
   cfw::ChainSelection chain;       // --base, --tip, --fixed-base (and --lock, parsed from `locks`)
@@ -88,6 +89,9 @@ void add_input_options(CLI::App& command, InputOptions& input) {
                      "eq. (28), 1001 samples");
   command.add_option("--urdf-out", input.urdf_output,
                      "write the design (run: optimized; analyze: as given) as URDF to this file")
+      ->check(cfw::outputs::non_empty_path());
+  command.add_option("--mjcf-out", input.mjcf_output,
+                     "write the design (run: optimized; analyze: as given) as MJCF (MuJoCo XML) to this file")
       ->check(cfw::outputs::non_empty_path());
   command.add_option("--output", input.output, "write the result as JSON to this file")
       ->check(cfw::outputs::non_empty_path());
@@ -161,6 +165,7 @@ void declare_outputs(cfw::OutputTransaction& outputs, const InputOptions& input,
                      const std::optional<cfw::plot::Options>& figures, const std::vector<std::string>& csv_names) {
   if (!input.output.empty()) outputs.add_output(input.output, "--output");
   if (!input.urdf_output.empty()) outputs.add_output(input.urdf_output, "--urdf-out");
+  if (!input.mjcf_output.empty()) outputs.add_output(input.mjcf_output, "--mjcf-out");
   if (!input.csv_directory.empty())
     for (const std::string& name : csv_names) outputs.add_output(csv_path(input.csv_directory, name), "--csv", true);
   if (figures) cfw::plot::declare_figures(outputs, *figures, cfw::plot::kReactionFigures, "--plot");
@@ -263,6 +268,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
       [&] {
         if (!input.output.empty()) outputs.write(input.output, cfw::report::run_json(request, result));
         if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(result.optimized_robot));
+        if (!input.mjcf_output.empty()) outputs.write(input.mjcf_output, cfw::to_mjcf(result.optimized_robot));
         if (!input.csv_directory.empty()) {
           outputs.write(csv_path(input.csv_directory, "original.csv"),
                         cfw::report::reactions_csv(request.robot, request.trajectory, result.original_history));
@@ -296,6 +302,7 @@ int analyze_command(const InputOptions& input, const PlotOptions& plot) {
       [&] {
         if (!input.output.empty()) outputs.write(input.output, cfw::report::analysis_json(robot, trajectory, rms));
         if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(robot));
+        if (!input.mjcf_output.empty()) outputs.write(input.mjcf_output, cfw::to_mjcf(robot));
         if (!input.csv_directory.empty())
           outputs.write(csv_path(input.csv_directory, "reactions.csv"),
                         cfw::report::reactions_csv(robot, trajectory, history));

@@ -1,11 +1,13 @@
 // MJCF robots, compiled by MuJoCo itself (mj_loadXML) and then read as the URDF of the compiled
-// body tree, so that chain selection, merging, checks and --urdf-out are the URDF reader's.
+// body tree, so that chain selection, merging, checks and --urdf-out are the URDF reader's; and
+// any robot written as MJCF (--mjcf-out).
 #include "urdf_text.hpp"
 
 #include <cfw/error.hpp>
 #include <cfw/mjcf.hpp>
 #include <cfw/urdf.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
@@ -13,6 +15,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace cfw {
 
@@ -45,7 +48,8 @@ std::string body_link(const mjModel& model, int body, const Vector3& anchor, con
 }
 
 // The compiled model as URDF text: bodies, their joints (hinge: revolute, or continuous without a
-// range; slide: prismatic; none: fixed; free and ball: floating, welded only with --fixed-base).
+// range; slide: prismatic; none: fixed; free and ball: floating, locked at
+// the compiled pose off the chain, refused on it unless --fixed-base welds them there).
 std::string model_as_urdf(const mjModel& model, const std::string& path) {
   std::vector<std::string> names;
   for (int b = 0; b < model.nbody; ++b) names.push_back(name_of(model, mjOBJ_BODY, b, "body"));
@@ -84,7 +88,7 @@ std::string model_as_urdf(const mjModel& model, const std::string& path) {
           extra += fmt::format("<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
                                limited ? model.jnt_range[2 * joint] : -1e9, limited ? model.jnt_range[2 * joint + 1] : 1e9);
       } else {
-        type = "floating";  // free or ball: refused on the chain, welded at the compiled pose with --fixed-base
+        type = "floating";  // free or ball: held at the compiled pose (qpos0), as the URDF reader holds it
       }
     }
     out += fmt::format("  <joint name=\"{}\" type=\"{}\"><parent link=\"{}\"/><child link=\"{}\"/>{}{}</joint>\n",
@@ -94,7 +98,78 @@ std::string model_as_urdf(const mjModel& model, const std::string& path) {
   return out + "</robot>\n";
 }
 
+// Shortest text that reads back to the same doubles (and no "-0").
+template <class Values>
+std::string numbers(const Values& values) {
+  std::string out;
+  for (Index i = 0; i < values.size(); ++i) out += fmt::format("{}{}", i == 0 ? "" : " ", values[i] + 0.0);
+  return out;
+}
+
+// MuJoCo's pos and quat (w x y z, w >= 0) of a frame.
+std::string pose_attributes(const Placement& frame) {
+  Eigen::Quaterniond q(frame.rotation);
+  if (q.w() < 0) q.coeffs() *= -1;
+  return fmt::format("pos=\"{}\" quat=\"{}\"", numbers(frame.translation), numbers(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())));
+}
+
+// Principal axes (a rotation) and moments of an inertia tensor; a diagonal one keeps its axes.
+std::pair<Matrix3, Vector3> principal_axes(const Matrix3& inertia) {
+  if (inertia.isDiagonal(0)) return {Matrix3::Identity(), inertia.diagonal()};
+  const Eigen::SelfAdjointEigenSolver<Matrix3> solver(inertia);
+  Matrix3 axes = solver.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) *= -1;
+  return {axes, solver.eigenvalues()};
+}
+
+std::string joint_name(const Link& link, Index i) {
+  return link.file_joint.name.empty() ? fmt::format("joint{}", i + 1) : link.file_joint.name;
+}
+
 }  // namespace
+
+// One body per joint frame after the motion (J_i moved by q_i), as write_urdf has one URDF link:
+// the joint turns or moves its body about or along the body's z axis, and L_i sits in the body at
+// link_placement, so body poses and inertial frames absorb the link placements.
+std::string to_mjcf(const Robot& robot) {
+  std::string out = fmt::format("<?xml version=\"1.0\"?>\n<!-- written by cfw from {} (cfw analyze --mjcf-out) -->\n"
+                                "<mujoco model=\"{}\">\n  <compiler angle=\"radian\"/>\n  <option gravity=\"{}\"/>\n"
+                                "  <worldbody>\n",
+                                detail::xml_comment_text(robot.source), detail::urdf_escaped(robot.name), numbers(robot.gravity));
+  std::string indent = "    ";
+  Placement previous;  // link_placement of the previous link
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const Link& link = robot.links[i];
+    const std::string name = link.name.empty() ? fmt::format("link{}", i + 1) : link.name;
+    out += fmt::format("{}<body name=\"{}\" {}>\n", indent, detail::urdf_escaped(name),
+                       pose_attributes(previous * link.joint_placement));
+    indent += "  ";
+    const JointLimits& limits = link.file_joint.limits;
+    out += fmt::format("{}<joint name=\"{}\" type=\"{}\" axis=\"0 0 1\"{}/>\n", indent,
+                       detail::urdf_escaped(joint_name(link, i)), link.joint == JointType::revolute ? "hinge" : "slide",
+                       limits.bounded() ? fmt::format(" limited=\"true\" range=\"{} {}\"", limits.lower, limits.upper) : "");
+    const auto [axes, moments] = principal_axes(link.inertia_com);
+    out += fmt::format("{}<inertial {} mass=\"{}\" diaginertia=\"{}\"/>\n", indent,
+                       pose_attributes(Placement{link.link_placement.rotation * axes, link.link_placement * link.com}),
+                       link.mass, numbers(moments));
+    previous = link.link_placement;
+  }
+  for (Index i = robot.joint_count(); i > 0; --i) {
+    indent.resize(indent.size() - 2);
+    out += indent + "</body>\n";
+  }
+  out += "  </worldbody>\n";
+  // A mimic joint: MuJoCo's joint equality, q1 = polycoef[0] + polycoef[1] q2.
+  std::string equalities;
+  for (Index i = 0; i < robot.joint_count(); ++i)
+    if (const auto& mimic = robot.links[i].mimic)
+      equalities += fmt::format("    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"{} {} 0 0 0\"/>\n",
+                                detail::urdf_escaped(joint_name(robot.links[i], i)),
+                                detail::urdf_escaped(joint_name(robot.links[mimic->leader], mimic->leader)),
+                                mimic->offset, mimic->multiplier);
+  if (!equalities.empty()) out += "  <equality>\n" + equalities + "  </equality>\n";
+  return out + "</mujoco>\n";
+}
 
 Robot load_mjcf(const std::string& path, const ChainSelection& selection) {
   std::array<char, 1000> error{};

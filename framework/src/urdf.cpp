@@ -1,4 +1,6 @@
 // URDF import (urdfdom for the model, TinyXML for line numbers and for writing designs back).
+#include "urdf_text.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/urdf.hpp>
 
@@ -14,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 
 namespace cfw {
 
@@ -165,19 +168,45 @@ Parameters10 inertial_parameters(const urdf::Inertial& inertial, const Placement
                          com_frame.rotation * inertia * com_frame.rotation.transpose());
 }
 
-// What urdfdom would report obscurely or not at all: an empty file and an unexpanded xacro file.
-void refuse_unreadable_text(const std::string& text, const std::string& source) {
+// urdfdom would report an empty file obscurely.
+void refuse_empty_text(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(fmt::format("{}: empty file: expected a URDF <robot> element", source));
-  // xacro's own output keeps the xmlns:xacro declaration: only its elements and ${...} mean unexpanded.
-  const bool xacro_namespace = text.find("xmlns:xacro") != std::string::npos;
-  for (const char* marker : {"<xacro:", "${"}) {
-    const auto at = text.find(marker);
-    if (at == std::string::npos || (marker[0] == '$' && !xacro_namespace)) continue;
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-    throw InputError(fmt::format("{}:{}: a xacro file ({}...): expand it with xacro first (xacro FILE > robot.urdf)",
-                                 source, line, marker));
+}
+
+// An unexpanded xacro file is known by its namespace (any prefix bound to a URI naming xacro, e.g.
+// xmlns:xacro="http://www.ros.org/wiki/xacro"): an element in it, or with the namespace declared a
+// ${...} or $(...) expression in an attribute. Text is not searched: a "${" or "<xacro:" in a
+// comment means nothing, and xacro's own output keeps the declaration (kinova.urdf does).
+// The element tree is at most kMaxXmlDepth deep (check_xml_structure), so recursion is safe.
+void refuse_xacro_elements(const TiXmlElement& element, std::set<std::string> prefixes, const std::string& source) {
+  const std::string xmlns = "xmlns:";
+  for (const TiXmlAttribute* a = element.FirstAttribute(); a; a = a->Next()) {
+    const std::string name = a->Name();
+    if (name.rfind(xmlns, 0) == 0 && std::string(a->Value()).find("xacro") != std::string::npos)
+      prefixes.insert(name.substr(xmlns.size()));
   }
+  const std::string& tag = element.ValueStr();
+  const std::string prefix = tag.substr(0, tag.find(':'));
+  // An undeclared xacro: prefix has no other meaning either.
+  if (prefix != tag && (prefixes.count(prefix) || prefix == "xacro"))
+    throw InputError(fmt::format("{}:{}: a xacro file (<{}>, a xacro element): expand it with xacro first (xacro FILE > "
+                                 "robot.urdf)", source, element.Row(), printable(tag)));
+  for (const TiXmlAttribute* a = element.FirstAttribute(); a && !prefixes.empty(); a = a->Next()) {
+    const std::string value = a->Value();
+    if (value.find("${") != std::string::npos || value.find("$(") != std::string::npos)
+      throw InputError(fmt::format("{}:{}: a xacro file ({}=\"{}\", a xacro expression): expand it with xacro first "
+                                   "(xacro FILE > robot.urdf)", source, element.Row(), printable(a->Name()),
+                                   printable(value)));
+  }
+  for (const TiXmlElement* child = element.FirstChildElement(); child; child = child->NextSiblingElement())
+    refuse_xacro_elements(*child, prefixes, source);
+}
+
+void refuse_xacro(const std::string& text, const std::string& source) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  if (const TiXmlElement* robot = document.RootElement()) refuse_xacro_elements(*robot, {}, source);
 }
 
 // urdfdom says only "No name given for the robot".
@@ -239,6 +268,7 @@ Placement child_frame(const urdf::Joint& joint, double value) {
 struct ChainPlan {
   const urdf::Link* base = nullptr;
   std::vector<const urdf::Joint*> chain;  // base to tip
+  std::vector<const urdf::Joint*> path;   // every joint from the base to the tip link, the chain's and others
   std::map<std::string, double> held;     // every joint off the chain that is not fixed
   std::vector<LockedJoint> locked;        // the same, for the report
   bool on_chain(const urdf::Joint& joint) const { return std::find(chain.begin(), chain.end(), &joint) != chain.end(); }
@@ -318,12 +348,31 @@ void leaf_links(const urdf::ModelInterface& model, const urdf::Joint& joint, con
                             fmt::join(joints, ", "), where, fixed_to, names_list(candidates), example));
 }
 
+// The joints from `base` down to `tip` (which must lie below it), base first.
+std::vector<const urdf::Joint*> joints_between(const urdf::ModelInterface& model, const XmlIndex& xml,
+                                               const urdf::Link& base, const urdf::Link& tip) {
+  std::vector<const urdf::Joint*> path;
+  for (const urdf::Link* at = &tip; at != &base; at = model.getLink(at->parent_joint->parent_link_name).get()) {
+    if (!at->parent_joint)
+      throw InputError(fmt::format("{}: --tip '{}' is not below --base '{}'", xml.source, tip.name, base.name));
+    path.push_back(at->parent_joint.get());
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// A floating or planar joint between the base and the tip would make the arm's base move: refused
+// unless --fixed-base welds it. Off that path such a joint is locked like any other (at its origin).
+void refuse_free_joints_on_chain(const XmlIndex& xml, const std::vector<const urdf::Joint*>& path,
+                                 const ChainSelection& selection) {
+  if (selection.fixed_base) return;
+  for (const urdf::Joint* joint : path)
+    if (is_free(*joint))
+      xml.fail_joint(joint->name, fmt::format("joint '{}' is {} and on the chain: cfw analyses fixed-base arms; "
+                                              "--fixed-base welds it at its <origin>", joint->name, type_name(*joint)));
+}
+
 ChainPlan plan_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const ChainSelection& selection) {
-  if (!selection.fixed_base)
-    for (const auto& [name, joint] : model.joints_)
-      if (is_free(*joint))
-        xml.fail_joint(name, fmt::format("joint '{}' is {}: cfw analyses fixed-base arms; --fixed-base welds it at "
-                                         "its <origin>", name, type_name(*joint)));
   ChainPlan plan;
   plan.base = selection.base.empty() ? model.getRoot().get() : &named_link(model, xml, selection.base, "--base");
   std::map<std::string, double> locks;
@@ -347,22 +396,16 @@ ChainPlan plan_chain(const urdf::ModelInterface& model, const XmlIndex& xml, con
                                        limits.upper));
   }
   const auto locked = [&](const urdf::Joint& joint) { return locks.count(joint.name) > 0; };
-  // Fixed, locked, and (with --fixed-base) floating and planar joints join two links into one body.
+  // Fixed, locked, floating and planar joints join two links into one body (a floating or planar
+  // one on the chain is refused below, unless --fixed-base).
   const std::function<bool(const urdf::Joint&)> crosses = [&](const urdf::Joint& joint) {
-    return joint.type == urdf::Joint::FIXED || locked(joint) || (selection.fixed_base && is_free(joint));
+    return joint.type == urdf::Joint::FIXED || locked(joint) || is_free(joint);
   };
 
   if (!selection.tip.empty()) {
-    const urdf::Link* at = &named_link(model, xml, selection.tip, "--tip");
-    std::vector<const urdf::Joint*> path;
-    while (at != plan.base) {
-      if (!at->parent_joint)
-        throw InputError(fmt::format("{}: --tip '{}' is not below --base '{}'", xml.source, selection.tip, plan.base->name));
-      path.push_back(at->parent_joint.get());
-      at = model.getLink(at->parent_joint->parent_link_name).get();
-    }
-    std::reverse(path.begin(), path.end());
-    for (const urdf::Joint* joint : path) {
+    plan.path = joints_between(model, xml, *plan.base, named_link(model, xml, selection.tip, "--tip"));
+    refuse_free_joints_on_chain(xml, plan.path, selection);
+    for (const urdf::Joint* joint : plan.path) {
       if (locked(*joint))
         xml.fail_joint(joint->name, fmt::format("--lock {}: joint '{}' is on the chain from '{}' to '{}'; only joints "
                                                 "off the chain are locked", joint->name, joint->name, plan.base->name,
@@ -379,6 +422,10 @@ ChainPlan plan_chain(const urdf::ModelInterface& model, const XmlIndex& xml, con
       plan.chain.push_back(moving.front());
       body = model.getLink(moving.front()->child_link_name).get();
     }
+    if (!plan.chain.empty()) {
+      plan.path = joints_between(model, xml, *plan.base, *model.getLink(plan.chain.back()->child_link_name));
+      refuse_free_joints_on_chain(xml, plan.path, selection);
+    }
   }
 
   // Every other joint is held: at its --lock value, following its leader, or at 0 clamped into its limits.
@@ -387,7 +434,8 @@ ChainPlan plan_chain(const urdf::ModelInterface& model, const XmlIndex& xml, con
     if (plan.on_chain(*joint) || joint->type == urdf::Joint::FIXED) continue;
     if (is_free(*joint)) {
       plan.held[name] = 0;
-      plan.locked.push_back({name, 0, "--fixed-base: welded at its origin"});
+      const bool on_path = std::count(plan.path.begin(), plan.path.end(), joint.get()) > 0;
+      plan.locked.push_back({name, 0, on_path ? "--fixed-base: welded at its origin" : "off the chain: held at its origin"});
     } else if (locked(*joint)) {
       plan.held[name] = locks.at(name);
       plan.locked.push_back({name, locks.at(name), "--lock"});
@@ -585,8 +633,9 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
 
 Robot parse_urdf(const std::string& text, const std::string& source_name, const ChainSelection& selection,
                  const Vector3& root_gravity) {
-  refuse_unreadable_text(text, source_name);
+  refuse_empty_text(text, source_name);
   const XmlIndex xml = index_xml(text, source_name);
+  refuse_xacro(text, source_name);
   require_robot_name(text, source_name);
   for (const auto& [link, joints] : xml.child_of)
     if (joints.size() > 1)
@@ -688,11 +737,9 @@ std::string write_urdf(const Robot& robot) {
     names.push_back(xml_escaped(link.name));
     if (link.name == base) base += "_";
   }
-  std::string source = robot.source;  // "--" may not appear in an XML comment
-  for (std::size_t at; (at = source.find("--")) != std::string::npos;) source.replace(at, 2, "- -");
   std::string out = fmt::format("<?xml version=\"1.0\"?>\n<robot name=\"{}\">\n", xml_escaped(robot.name));
   out += fmt::format("  <!-- written by cfw from {}; URDF gravity is (0 0 -9.81) in the base frame, this robot's "
-                     "is ({}) -->\n  <link name=\"{}\"/>\n", xml_escaped(source), numbers(robot.gravity), base);
+                     "is ({}) -->\n  <link name=\"{}\"/>\n", detail::xml_comment_text(robot.source), numbers(robot.gravity), base);
   Placement previous;  // link_placement of the previous link
   for (Index i = 0; i < robot.joint_count(); ++i) {
     const Link& link = robot.links[i];
@@ -722,6 +769,11 @@ std::string urdf_origin(const Placement& placement) {
   return origin_element(placement.translation, roll_pitch_yaw(placement.rotation));
 }
 std::string urdf_escaped(const std::string& text) { return xml_escaped(text); }
+std::string xml_comment_text(const std::string& text) {
+  std::string out = xml_escaped(text);  // "--" may not appear in an XML comment
+  for (std::size_t at; (at = out.find("--")) != std::string::npos;) out.replace(at, 2, "- -");
+  return out;
+}
 }  // namespace detail
 
 }  // namespace cfw

@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <robot name="bad">
-  <link name="base"/>
-  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+  <link name="world"/>
+  <joint name="free" type="floating"><parent link="world"/><child link="a"/></joint>
   <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
-  <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint>
+  <joint name="j1" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
   <link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
 </robot>

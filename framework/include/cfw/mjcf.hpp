@@ -13,4 +13,10 @@ namespace cfw {
 // several joints, a ball or free joint on the chain).
 Robot load_mjcf(const std::string& path, const ChainSelection& selection = {});
 
+// The robot as MJCF (--mjcf-out): one body per link, at its joint frame after the motion, with a
+// hinge or slide joint about or along the body's z axis, the file's position limits as range, the
+// link's inertial in principal axes, the robot's gravity, and a joint equality per mimic joint.
+// MuJoCo compiles it to the same reactions (data/robots/puma560.xml is this of puma560.yaml).
+std::string to_mjcf(const Robot& robot);
+
 }  // namespace cfw
