@@ -12,7 +12,7 @@ add_library(cfw SHARED
   src/robot_file.cpp
   src/urdf.cpp
   src/mjcf.cpp
-  src/yaml_fields.cpp
+  src/yaml.cpp
   src/trajectory.cpp
   src/task_set.cpp
   src/dynamics.cpp

@@ -56,6 +56,7 @@ endforeach()
 target_link_libraries(test_optimization PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(test_urdf PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(test_robot PRIVATE yaml-cpp)  # cfw/yaml.hpp, tested directly
 add_dependencies(test_urdf cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt)
 target_link_libraries(test_plot PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_plugins fixture_wrong_api fixture_no_descriptor fixture_override ${cfw_loading_fixtures}

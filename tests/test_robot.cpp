@@ -3,6 +3,7 @@
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/robot.hpp>
+#include <cfw/yaml.hpp>
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -128,6 +129,22 @@ TEST_CASE("robot: links that no rigid body can have are rejected by name") {
                        InputError);
   CHECK_THROWS_WITH_AS(parse_robot(replaced(kOneLink, "xx: 0.01", "xx: -0.01"), "one.yaml"),
                        doctest::Contains("inertia about the COM is not positive definite"), InputError);
+}
+
+TEST_CASE("yaml: the public field readers (the kernel's, bench's and the points files') name prefix, file, line and field") {
+  const YAML::Node root = parse_yaml("mass: x\ncom: [1, 2]\nmasss: 1\n? [a, b]\n: 2\n", "f.yaml");
+  const yaml::Context c{"f.yaml", "model m: "};
+  CHECK(c.at(root["com"], "com") == "f.yaml:2: com");
+  CHECK_THROWS_WITH_AS(yaml::real(c, root["mass"], "mass"), "model m: f.yaml:1: mass: expected a number, got 'x'", InputError);
+  CHECK_THROWS_WITH_AS(yaml::vector3(c, root["com"], "com"), "model m: f.yaml:2: com: expected a list of three numbers",
+                       InputError);
+  CHECK_THROWS_WITH_AS(yaml::required(c, root, "link", "inertia"), "model m: f.yaml:1: link.inertia: missing required field",
+                       InputError);
+  CHECK_THROWS_WITH_AS(yaml::check_keys(c, root, "", {"mass", "com", "masss"}),
+                       "model m: f.yaml:4: (top level): expected field names, got a list or mapping as a key", InputError);
+  CHECK_THROWS_WITH_AS(yaml::check_keys(c, parse_yaml("masss: 1\n", "f.yaml"), "", {"mass", "com"}),
+                       "model m: f.yaml:1: masss: unknown field (did you mean 'mass'?); expected one of mass, com", InputError);
+  CHECK(yaml::real_or(c, root, "", "absent", 2.5) == 2.5);
 }
 
 TEST_CASE("robot: inertial parameters round-trip and realizability checks") {

@@ -100,49 +100,6 @@ std::string message_of(const std::exception_ptr& error) {
 
 // --- the case file ---------------------------------------------------------------------------
 
-// Errors name the file, line and field, as libcfw's robot and trajectory readers do.
-struct Source {
-  std::string file;
-  std::string at(const YAML::Node& node, const std::string& field) const {
-    const auto mark = node.Mark();
-    return fmt::format("{}{}: {}", file, mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : "", field);
-  }
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    throw InputError(fmt::format("{}: {}", printable(at(node, field)), printable(what)));
-  }
-};
-
-// A mapping's key as text (a list or mapping as a key is refused).
-std::string key_text(const Source& s, const YAML::Node& key, const std::string& field) {
-  if (!key.IsScalar()) s.fail(key, field.empty() ? "(top level)" : field, "expected names, got a list or mapping as a key");
-  return key.Scalar();
-}
-
-void check_keys(const Source& s, const YAML::Node& map, const std::string& field,
-                const std::vector<std::string>& allowed) {
-  if (!map.IsMap()) s.fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
-  for (const auto& entry : map) {
-    const std::string key = key_text(s, entry.first, field);
-    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    const std::string suggestion = closest_match(key, allowed);
-    s.fail(entry.first, field.empty() ? key : field + "." + key,
-           fmt::format("unknown field{}; expected one of {}",
-                       suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
-                       fmt::join(allowed, ", ")));
-  }
-}
-
-std::string text(const Source& s, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) s.fail(node, field, "expected a string");
-  return node.Scalar();
-}
-
-YAML::Node required(const Source& s, const YAML::Node& map, const std::string& parent, const char* key) {
-  const YAML::Node node = map[key];
-  if (!node) s.fail(map, parent.empty() ? key : parent + "." + key, "missing required field");
-  return node;
-}
-
 // Case names and solver names go into CSV fields and file-system-like contexts unquoted.
 bool plain_name(const std::string& name, bool colon) {
   if (name.empty()) return false;
@@ -181,28 +138,28 @@ std::string relative_to(const std::string& case_file, const std::string& path) {
 
 // An option value: a scalar as written, a list of scalars joined by commas (real lists), or
 // {file: PATH} for a file relative to the case file.
-std::string option_value(const Source& s, const YAML::Node& node, const std::string& field) {
+std::string option_value(const yaml::Context& s, const YAML::Node& node, const std::string& field) {
   if (node.IsScalar()) return node.Scalar();
   if (node.IsSequence()) {
     std::vector<std::string> parts;
-    for (std::size_t i = 0; i < node.size(); ++i) parts.push_back(text(s, node[i], fmt::format("{}[{}]", field, i)));
+    for (std::size_t i = 0; i < node.size(); ++i) parts.push_back(yaml::text(s, node[i], fmt::format("{}[{}]", field, i)));
     if (parts.empty()) s.fail(node, field, "expected a value, got an empty list");
     return fmt::format("{}", fmt::join(parts, ","));
   }
   if (node.IsMap()) {
-    check_keys(s, node, field, {"file"});
-    return relative_to(s.file, text(s, required(s, node, field, "file"), field + ".file"));
+    yaml::check_keys(s, node, field, {"file"});
+    return relative_to(s.file, yaml::text(s, yaml::required(s, node, field, "file"), field + ".file"));
   }
   s.fail(node, field, "expected a value");
 }
 
-OptionList option_map(const Source& s, const YAML::Node& node, const std::string& field) {
+OptionList option_map(const yaml::Context& s, const YAML::Node& node, const std::string& field) {
   OptionList out;
   if (!node) return out;
   if (node.IsNull()) return out;
   if (!node.IsMap()) s.fail(node, field, "expected a mapping of option names to values");
   for (const auto& entry : node) {
-    const std::string key = key_text(s, entry.first, field);
+    const std::string key = yaml::key_text(s, entry.first, field, "option names");
     merge(out, {key, option_value(s, entry.second, field + "." + key), s.at(entry.first, field + "." + key)});
   }
   return out;
@@ -210,13 +167,13 @@ OptionList option_map(const Source& s, const YAML::Node& node, const std::string
 
 // solver_options: {SOLVER or SOLVER:ALGORITHM: {key: value}}.
 using SolverSettings = std::vector<std::pair<std::string, OptionList>>;
-SolverSettings solver_option_map(const Source& s, const YAML::Node& node, const std::string& field,
+SolverSettings solver_option_map(const yaml::Context& s, const YAML::Node& node, const std::string& field,
                                  std::map<std::string, std::string>& spec_where) {
   SolverSettings out;
   if (!node || node.IsNull()) return out;
   if (!node.IsMap()) s.fail(node, field, "expected a mapping of solvers (name or name:algorithm) to their options");
   for (const auto& entry : node) {
-    const std::string spec = key_text(s, entry.first, field);
+    const std::string spec = yaml::key_text(s, entry.first, field, "solver names");
     spec_where.emplace(spec, s.at(entry.first, field + "." + spec));
     out.emplace_back(spec, option_map(s, entry.second, field + "." + spec));
   }
@@ -329,10 +286,10 @@ std::shared_ptr<void> validated(const OptionList& settings, const std::string& w
 Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
   Plan plan;
   plan.file = settings.case_file.empty() ? default_case_file() : settings.case_file;
-  const Source s{plan.file};
+  const yaml::Context s{plan.file};
   const YAML::Node root = load_yaml_file(plan.file, "case");
   if (!root || root.IsNull()) throw InputError(fmt::format("{}: empty case file: expected cases: [...]", plan.file));
-  check_keys(s, root, "", {"description", "repetitions", "tolerance", "solvers", "solver_options", "cases"});
+  yaml::check_keys(s, root, "", {"description", "repetitions", "tolerance", "solvers", "solver_options", "cases"});
 
   if (const YAML::Node node = root["repetitions"]) {
     long value = 0;
@@ -384,7 +341,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
       s.fail(list, "solvers", "expected a list of solvers, e.g. [ipopt, nlopt:slsqp]");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string field = fmt::format("solvers[{}]", i);
-      specs.emplace_back(text(s, list[i], field), s.at(list[i], field));
+      specs.emplace_back(yaml::text(s, list[i], field), s.at(list[i], field));
     }
   } else {
     for (const auto& spec : kDefaultSolvers) specs.emplace_back(spec, "default solver list");
@@ -410,27 +367,27 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
     cli_options.push_back({spec, {{text.substr(colon + 1, equals - colon - 1), text.substr(equals + 1), where}}});
   }
 
-  const YAML::Node cases = required(s, root, "", "cases");
+  const YAML::Node cases = yaml::required(s, root, "", "cases");
   if (!cases.IsSequence() || cases.size() == 0) s.fail(cases, "cases", "expected a list of at least one case");
   std::map<std::string, Robot> robots;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const YAML::Node node = cases[i];
     const std::string field = fmt::format("cases[{}]", i);
-    check_keys(s, node, field,
+    yaml::check_keys(s, node, field,
                {"name", "description", "robot", "trajectory", "model", "model_options", "objective",
                 "objective_options", "solver_options", "evaluation", "time_limit"});
     Case c;
     c.where = s.at(node, field);
-    const YAML::Node name = required(s, node, field, "name");
-    c.name = text(s, name, field + ".name");
+    const YAML::Node name = yaml::required(s, node, field, "name");
+    c.name = yaml::text(s, name, field + ".name");
     if (!plain_name(c.name, true))
       s.fail(name, field + ".name",
              fmt::format("'{}' is not a case name: use letters, digits and _ - . + : only", c.name));
     for (const Case& earlier : plan.cases)
       if (earlier.name == c.name)
         s.fail(name, field + ".name", fmt::format("case '{}' is defined twice (also at {})", c.name, earlier.where));
-    c.model = text(s, required(s, node, field, "model"), field + ".model");
-    c.objective = text(s, required(s, node, field, "objective"), field + ".objective");
+    c.model = yaml::text(s, yaml::required(s, node, field, "model"), field + ".model");
+    c.objective = yaml::text(s, yaml::required(s, node, field, "objective"), field + ".objective");
     c.model_options = option_map(s, node["model_options"], field + ".model_options");
     c.objective_options = option_map(s, node["objective_options"], field + ".objective_options");
     c.solver_options = solver_option_map(s, node["solver_options"], field + ".solver_options", spec_where);
@@ -439,7 +396,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
     const auto file_field = [&](const char* key, std::string& path) {
       const YAML::Node value = node[key];
       if (!value) return;
-      const std::string written = text(s, value, field + "." + key);
+      const std::string written = yaml::text(s, value, field + "." + key);
       if (written == "default") return;
       path = relative_to(plan.file, written);
       std::error_code error;
@@ -471,7 +428,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
     // evaluation: regressor (default) or direct (README.md, "Performance"); direct takes rms only.
     if (const YAML::Node value = node["evaluation"]) {
       const std::string where = s.at(value, field + ".evaluation");
-      c.request.evaluation = parse_evaluation(text(s, value, field + ".evaluation"), where);
+      c.request.evaluation = parse_evaluation(yaml::text(s, value, field + ".evaluation"), where);
       try {
         if (c.request.evaluation == Evaluation::direct) check_direct_evaluation(registry, c.request);
       } catch (const OptionError& e) {

@@ -1,10 +1,12 @@
 // The native robot file (YAML); the format is documented in README.md.
-#include "yaml_fields.hpp"
-
+#include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/mjcf.hpp>
 #include <cfw/robot.hpp>
 #include <cfw/urdf.hpp>
+#include <cfw/yaml.hpp>
+
+#include <fmt/format.h>
 
 
 namespace cfw {

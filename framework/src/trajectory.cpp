@@ -1,12 +1,15 @@
 #include "memory.hpp"
-#include "yaml_fields.hpp"
 
+#include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/trajectory.hpp>
+#include <cfw/yaml.hpp>
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <charconv>
@@ -537,7 +540,7 @@ Index read_samples(const yaml::Context& c, const YAML::Node& root, Index joints)
 
 // The optional `joints` list: one mapping per joint of the robot, each checked against `keys`.
 YAML::Node joint_list(const yaml::Context& c, const YAML::Node& root, Index joints,
-                      std::initializer_list<const char*> keys) {
+                      const std::vector<std::string>& keys) {
   const YAML::Node list = root["joints"];
   if (!list) return list;
   if (!list.IsSequence() || static_cast<Index>(list.size()) != joints)

@@ -10,8 +10,8 @@
 //         - [-0.1, 0, -0.05]
 //     - points: []
 //
-// Header-only like point_set.hpp (the plugins link yaml-cpp themselves; the file is read and
-// parsed by the kernel's load_yaml_file, the field helpers below are this format's own).
+// Header-only like point_set.hpp (the plugins link yaml-cpp themselves; the file is read, parsed
+// and its fields checked by the kernel's cfw/yaml.hpp).
 #pragma once
 
 #include <cfw/error.hpp>
@@ -20,10 +20,8 @@
 #include <cfw/yaml.hpp>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,50 +55,9 @@ struct PointsFile {
   }
 };
 
-namespace detail {
-
-struct Reader {
-  std::string plugin, path;
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    const auto mark = node.Mark();
-    const std::string line = mark.line >= 0 ? fmt::format(":{}", mark.line + 1) : "";
-    throw InputError(fmt::format("model {}: {}{}: {}: {}", plugin, path, line, printable(field), printable(what)));
-  }
-  void check_keys(const YAML::Node& map, const std::string& field, const std::vector<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
-    for (const auto& entry : map) {
-      if (!entry.first.IsScalar())
-        fail(entry.first, field.empty() ? "(top level)" : field, "expected field names, got a list or mapping as a key");
-      const std::string key = entry.first.Scalar();
-      bool known = false;
-      for (const auto& name : allowed) known = known || key == name;
-      if (!known) {
-        const std::string suggestion = closest_match(key, allowed);
-        fail(entry.first, field.empty() ? key : field + "." + key,
-             fmt::format("unknown field{}; expected one of {}",
-                         suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
-                         fmt::join(allowed, ", ")));
-      }
-    }
-  }
-  double real(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(node, field, "expected a number");
-    double value = 0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(node, field, fmt::format("expected a number, got '{}'", node.Scalar()));
-    }
-    if (!std::isfinite(value)) fail(node, field, fmt::format("must be finite, got '{}'", node.Scalar()));
-    return value;
-  }
-};
-
-}  // namespace detail
-
 // Reads and checks the file's syntax; the robot is checked later by check_against.
 inline PointsFile read_points_file(const std::string& plugin, const std::string& path) {
-  const detail::Reader r{plugin, path};
+  const yaml::Context c{path, fmt::format("model {}: ", plugin)};
   YAML::Node root;
   try {
     root = load_yaml_file(path, "point");
@@ -108,34 +65,26 @@ inline PointsFile read_points_file(const std::string& plugin, const std::string&
     throw InputError(fmt::format("model {}: {}", plugin, e.what()));
   }
   if (!root || root.IsNull()) throw InputError(fmt::format("model {}: {}: empty file; expected a 'links' list", plugin, path));
-  r.check_keys(root, "", {"links"});
-  const YAML::Node links = root["links"];
-  if (!links) r.fail(root, "links", "missing required field");
-  if (!links.IsSequence()) r.fail(links, "links", "expected a list with one entry per link");
+  yaml::check_keys(c, root, "", {"links"});
+  const YAML::Node links = yaml::required(c, root, "", "links");
+  if (!links.IsSequence()) c.fail(links, "links", "expected a list with one entry per link");
   PointsFile file;
   file.path = path;
   file.links_line = links.Mark().line + 1;
   for (std::size_t i = 0; i < links.size(); ++i) {
     const YAML::Node entry = links[i];
     const std::string field = fmt::format("links[{}]", i);
-    r.check_keys(entry, field, {"name", "points"});
+    yaml::check_keys(c, entry, field, {"name", "points"});
     PointsFile::Entry e;
     e.line = entry.Mark().line + 1;
     if (const YAML::Node name = entry["name"]) {
-      if (!name.IsScalar()) r.fail(name, field + ".name", "expected a string");
-      e.name = name.Scalar();
+      e.name = yaml::text(c, name, field + ".name");
       e.name_line = name.Mark().line + 1;
     }
-    const YAML::Node points = entry["points"];
-    if (!points) r.fail(entry, field + ".points", "missing required field");
-    if (!points.IsSequence()) r.fail(points, field + ".points", "expected a list of [x, y, z] positions (m)");
-    for (std::size_t j = 0; j < points.size(); ++j) {
-      const YAML::Node point = points[j];
-      const std::string point_field = fmt::format("{}.points[{}]", field, j);
-      if (!point.IsSequence() || point.size() != 3) r.fail(point, point_field, "expected a list of three numbers [x, y, z] (m)");
-      e.points.emplace_back(r.real(point[0], point_field + "[0]"), r.real(point[1], point_field + "[1]"),
-                            r.real(point[2], point_field + "[2]"));
-    }
+    const YAML::Node points = yaml::required(c, entry, field, "points");
+    if (!points.IsSequence()) c.fail(points, field + ".points", "expected a list of [x, y, z] positions (m)");
+    for (std::size_t j = 0; j < points.size(); ++j)
+      e.points.push_back(yaml::vector3(c, points[j], fmt::format("{}.points[{}]", field, j)));
     file.links.push_back(std::move(e));
   }
   return file;

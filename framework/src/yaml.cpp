@@ -1,10 +1,14 @@
-#include "yaml_fields.hpp"
-
+// The YAML reader every input file goes through, and its field readers (cfw/yaml.hpp).
+#include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/yaml.hpp>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/depthguard.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
@@ -81,26 +85,30 @@ YAML::Node load_yaml_file(const std::string& path, const char* what) { return pa
 
 namespace cfw::yaml {
 
-void check_keys(const Context& c, const YAML::Node& map, const std::string& field,
-                std::initializer_list<const char*> allowed) {
-  if (!map.IsMap()) c.fail(map, field, "expected a mapping of keys to values");
+std::string Context::at(const YAML::Node& node, const std::string& field) const {
+  return fmt::format("{}{}: {}", file, line_of(node.Mark()), field);
+}
+
+void Context::fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
+  // Fields and what holds text from the file: escaped (printable) like every echo of a file.
+  throw InputError(fmt::format("{}{}: {}", prefix, printable(at(node, field)), printable(what)));
+}
+
+std::string key_text(const Context& c, const YAML::Node& key, const std::string& field, const char* names) {
+  if (!key.IsScalar())
+    c.fail(key, field.empty() ? "(top level)" : field, fmt::format("expected {}, got a list or mapping as a key", names));
+  return key.Scalar();
+}
+
+void check_keys(const Context& c, const YAML::Node& map, const std::string& field, const std::vector<std::string>& allowed) {
+  if (!map.IsMap()) c.fail(map, field.empty() ? "(top level)" : field, "expected a mapping of keys to values");
   for (const auto& entry : map) {
-    if (!entry.first.IsScalar())
-      c.fail(entry.first, field.empty() ? "(top level)" : field, "expected field names, got a list or mapping as a key");
-    const std::string key = entry.first.Scalar();
-    bool known = false;
-    std::vector<std::string> names;
-    for (const char* name : allowed) {
-      known = known || key == name;
-      names.emplace_back(name);
-    }
-    if (!known) {
-      const std::string suggestion = closest_match(key, names);
-      c.fail(entry.first, field.empty() ? key : field + "." + key,
-             fmt::format("unknown field{}; expected one of {}",
-                         suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
-                         fmt::join(names, ", ")));
-    }
+    const std::string key = key_text(c, entry.first, field, "field names");
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const std::string suggestion = closest_match(key, allowed);
+    c.fail(entry.first, field.empty() ? key : field + "." + key,
+           fmt::format("unknown field{}; expected one of {}",
+                       suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion), fmt::join(allowed, ", ")));
   }
 }
 
