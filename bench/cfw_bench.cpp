@@ -29,7 +29,6 @@
 #include <cstring>
 #include <functional>
 #include <numbers>
-#include <random>
 
 using namespace cfw;
 
@@ -132,20 +131,6 @@ double gram_bytes(const Regressor& regressor) {
   return bytes;
 }
 
-struct State {
-  Vector q, qd, qdd;
-};
-std::vector<State> random_states(Index joints, Index count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<State> states;
-  for (Index s = 0; s < count; ++s)
-    states.push_back({Vector::NullaryExpr(joints, [&] { return std::numbers::pi * u(rng); }),
-                      Vector::NullaryExpr(joints, [&] { return 2 * u(rng); }),
-                      Vector::NullaryExpr(joints, [&] { return 5 * u(rng); })});
-  return states;
-}
-
 #ifdef CFW_BENCH_KDL
 using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as test_kdl builds it
 using test::kdl_vector;
@@ -155,17 +140,19 @@ using test::kdl_vector;
 // against KDL's ChainIdSolver_RNE (joint torques only), the same random states.
 void reaction_pass(const Robot& robot) {
   const Index n = robot.joint_count(), count = 1000;
-  const std::vector<State> states = random_states(n, count, 42);
+  // The tests' random states, one column per state (contiguous, so no copies while timing).
+  const Trajectory states = test::random_states(n, count, 42);
+  const Matrix q = states.q.transpose(), qd = states.qd.transpose(), qdd = states.qdd.transpose();
   const auto cfw_pass = [&] {
-    for (const State& s : states) sink = sink + reaction_wrenches(robot, s.q, s.qd, s.qdd)[0][0];
+    for (Index k = 0; k < count; ++k) sink = sink + reaction_wrenches(robot, q.col(k), qd.col(k), qdd.col(k))[0][0];
   };
 #ifdef CFW_BENCH_KDL
   const KDL::Chain chain = kdl_chain(robot);
   KDL::ChainIdSolver_RNE solver(chain, kdl_vector(robot.gravity));
   std::vector<KDL::JntArray> kq, kqd, kqdd;
-  for (const State& s : states) {
+  for (Index k = 0; k < count; ++k) {
     kq.emplace_back(n), kqd.emplace_back(n), kqdd.emplace_back(n);
-    kq.back().data = s.q, kqd.back().data = s.qd, kqdd.back().data = s.qdd;
+    kq.back().data = q.col(k), kqd.back().data = qd.col(k), kqdd.back().data = qdd.col(k);
   }
   KDL::JntArray torques(n);
   const KDL::Wrenches external(chain.getNrOfSegments(), KDL::Wrench::Zero());
@@ -173,7 +160,7 @@ void reaction_pass(const Robot& robot) {
   double worst = 0;
   for (Index k = 0; k < count; ++k) {
     solver.CartToJnt(kq[k], kqd[k], kqdd[k], external, torques);
-    const auto w = reaction_wrenches(robot, states[k].q, states[k].qd, states[k].qdd);
+    const auto w = reaction_wrenches(robot, q.col(k), qd.col(k), qdd.col(k));
     for (Index i = 0; i < n; ++i)
       worst = std::max(worst, std::abs(drive_effort(robot.links[i].joint, w[i]) - torques(i)) /
                                   std::max(1.0, torques.data.cwiseAbs().maxCoeff()));

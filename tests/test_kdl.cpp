@@ -40,7 +40,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <numbers>
 
 using namespace cfw;
 
@@ -68,32 +67,22 @@ Vector kdl_efforts(const Robot& robot, bool probes, const Vector& q, const Vecto
   return torques.data;
 }
 
-struct State {
-  Vector q, qd, qdd;
+// The tests' random states (tests/support.hpp), one column per state.
+struct States {
+  Matrix q, qd, qdd;
+  explicit States(const Trajectory& t) : q(t.q.transpose()), qd(t.qd.transpose()), qdd(t.qdd.transpose()) {}
+  Index count() const { return q.cols(); }
 };
-
-std::vector<State> random_states(Index joints, Index count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<State> states;
-  for (Index s = 0; s < count; ++s) {
-    State state;
-    state.q = Vector::NullaryExpr(joints, [&] { return std::numbers::pi * u(rng); });
-    state.qd = Vector::NullaryExpr(joints, [&] { return 2 * u(rng); });
-    state.qdd = Vector::NullaryExpr(joints, [&] { return 5 * u(rng); });
-    states.push_back(state);
-  }
-  return states;
-}
 
 // Largest relative difference |tau_cfw - tau_kdl| / |tau_kdl| over 50 random states.
 double max_torque_difference(const Robot& robot, unsigned seed) {
   double worst = 0;
-  for (const State& s : random_states(robot.joint_count(), 50, seed)) {
-    const auto wrenches = reaction_wrenches(robot, s.q, s.qd, s.qdd);
+  const States s(test::random_states(robot.joint_count(), 50, seed));
+  for (Index k = 0; k < s.count(); ++k) {
+    const auto wrenches = reaction_wrenches(robot, s.q.col(k), s.qd.col(k), s.qdd.col(k));
     Vector tau(robot.joint_count());
     for (Index i = 0; i < robot.joint_count(); ++i) tau[i] = drive_effort(robot.links[i].joint, wrenches[i]);
-    worst = std::max(worst, test::relative_difference(tau, kdl_efforts(robot, false, s.q, s.qd, s.qdd)));
+    worst = std::max(worst, test::relative_difference(tau, kdl_efforts(robot, false, s.q.col(k), s.qd.col(k), s.qdd.col(k))));
   }
   return worst;
 }
@@ -102,9 +91,10 @@ double max_torque_difference(const Robot& robot, unsigned seed) {
 double max_wrench_difference(const Robot& robot, unsigned seed) {
   double worst = 0;
   const Index n = robot.joint_count();
-  for (const State& s : random_states(n, 50, seed)) {
-    const auto wrenches = reaction_wrenches(robot, s.q, s.qd, s.qdd);
-    const Vector efforts = kdl_efforts(robot, true, s.q, s.qd, s.qdd);
+  const States s(test::random_states(n, 50, seed));
+  for (Index k = 0; k < s.count(); ++k) {
+    const auto wrenches = reaction_wrenches(robot, s.q.col(k), s.qd.col(k), s.qdd.col(k));
+    const Vector efforts = kdl_efforts(robot, true, s.q.col(k), s.qd.col(k), s.qdd.col(k));
     Vector ours(6 * n), theirs(6 * n);
     for (Index i = 0; i < n; ++i) {
       ours.segment<6>(6 * i) = wrenches[i];
@@ -184,9 +174,10 @@ TEST_CASE("kdl: modified DH robots match KDL's Craig segments") {
     // The two descriptions are one arm. The modified joint frame is the standard one turned by
     // theta_i about and moved by b_i along the axis, so the torques agree and the wrenches are
     // related by that change of frame: f' = Rz^T f, n' = Rz^T (n - b z x f).
-    for (const State& s : random_states(6, 20, 8)) {
-      const auto w = reaction_wrenches(standard, s.q, s.qd, s.qdd);
-      const auto w_modified = reaction_wrenches(modified, s.q, s.qd, s.qdd);
+    const States s(test::random_states(6, 20, 8));
+    for (Index k = 0; k < s.count(); ++k) {
+      const auto w = reaction_wrenches(standard, s.q.col(k), s.qd.col(k), s.qdd.col(k));
+      const auto w_modified = reaction_wrenches(modified, s.q.col(k), s.qd.col(k), s.qdd.col(k));
       for (Index i = 0; i < 6; ++i) {
         const DhParameters& dh = *standard.links[i].dh;
         const Matrix3 rz_t = Eigen::AngleAxisd(dh.theta, Vector3::UnitZ()).toRotationMatrix().transpose();
