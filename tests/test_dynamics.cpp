@@ -36,7 +36,7 @@ TEST_CASE("dynamics: the PUMA's original RMS reactions match the paper's Table 2
     CHECK(rms.force[j] == doctest::Approx(test::kPaperForce[j]).epsilon(0.01));
     CHECK(rms.moment[j] == doctest::Approx(test::kPaperMoment[j]).epsilon(0.01));
   }
-  // NOTES.md's independently computed values pin the conventions much tighter than 1 %.
+  // The independently computed values of docs/conventions.md pin the conventions much tighter than 1 %.
   const std::array<double, 6> force{367.975, 264.790, 110.220, 24.138, 13.798, 3.452};
   const std::array<double, 6> moment{73.073, 75.567, 14.522, 5.440, 0.1116, 0.0758};
   for (Index j = 0; j < 6; ++j) {

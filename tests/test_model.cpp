@@ -38,7 +38,7 @@ TEST_CASE("sevenpoint: the start point is equimomental to the original links (ro
   }
 }
 
-TEST_CASE("sevenpoint: PUMA link 1 has the signed masses of NOTES.md") {
+TEST_CASE("sevenpoint: PUMA link 1 has the signed masses of docs/conventions.md") {
   const Parametrisation p = sevenpoint()->parametrise(default_robot());
   const std::array<double, 7> expected{2.630, 0, 3.021, -0.391, 2.630, -0.391, 3.021};
   for (Index j = 0; j < 7; ++j) CHECK(p.start[j] == doctest::Approx(expected[j]).epsilon(1e-3).scale(1));

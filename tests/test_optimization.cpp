@@ -41,7 +41,7 @@ TEST_CASE("optimization: the paper's problem solves below its z = 395.23 with ip
     CHECK(r->optimized_rms.moment[1] < 5.0);
   }
   CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
-  // NOTES.md 4: this optimum is not physically realizable.
+  // docs/conventions.md: this optimum is not physically realizable.
   CHECK_FALSE(ipopt.all_realizable());
 }
 

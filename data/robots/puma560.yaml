@@ -1,6 +1,6 @@
 # PUMA 560: Chaudhary & Saha, "Minimization of Constraint Forces in Industrial Manipulators",
 # Table 1 (data from their ref. [11]). Two values are blank in the paper's table; the ones here
-# (link2 com x = -0.292 m, link4 com y = 0.06 m) reproduce its Table 2 (see shared NOTES.md).
+# (link2 com x = -0.292 m, link4 com y = 0.06 m) reproduce its Table 2 (see docs/conventions.md).
 #
 # Standard DH (the paper's appendix): T_i = Rz(theta_i) Tz(b_i) Tx(a_i) Rx(alpha_i) maps F_i to
 # F_{i+1}, which is fixed to link i. com is the vector from O_{i+1} to the mass centre in F_{i+1};

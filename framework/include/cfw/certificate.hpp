@@ -1,6 +1,6 @@
 // Solver-independent certificate of a returned point: KKT residuals, and a lower bound on the
 // optimum from a dual-feasible point built at it. Every cfw objective is convex (a weighted sum
-// of norms, or of peaks of norms, of affine maps of the design: NOTES.md section 3), so a
+// of norms, or of peaks of norms, of affine maps of the design: docs/conventions.md), so a
 // bound within the tolerance of the objective proves the point globally optimal.
 #pragma once
 
