@@ -1,5 +1,5 @@
-// The README's "Bad input" table, row by row, against what the cfw CLI really prints and returns:
-// the table is read from README.md, so it cannot drift from cfw.
+// The "Bad input" table of docs/errors.md, row by row, against what the cfw CLI really prints and
+// returns: the table is read from docs/errors.md, so it cannot drift from cfw.
 #include "support.hpp"
 
 #include <doctest/doctest.h>
@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Row {
-  int line = 0;  // in README.md
+  int line = 0;  // in kTableFile
   std::string command, message;
   int exit_code = -1;
 };
@@ -29,18 +29,20 @@ std::string inside_backticks(const std::string& cell) {
   return cell.substr(1, cell.size() - 2);
 }
 
-// The rows of the table in README.md's "### Bad input" section.
+const char* const kTableFile = "docs/errors.md";
+
+// The rows of the table in the "## Bad input" section of kTableFile.
 std::vector<Row> table_rows() {
-  std::ifstream in(cfw::test::source_path("README.md"));
+  std::ifstream in(cfw::test::source_path(kTableFile));
   REQUIRE(in);
   std::vector<Row> rows;
   bool in_section = false;
   int number = 0;
   for (std::string line; std::getline(in, line);) {
     ++number;
-    if (line.rfind("#", 0) == 0) in_section = line == "### Bad input";
+    if (line.rfind("#", 0) == 0) in_section = line == "## Bad input";
     if (!in_section || line.rfind("| `cfw ", 0) != 0) continue;
-    INFO("README.md:" << number << ": " << line);
+    INFO(kTableFile << ":" << number << ": " << line);
     REQUIRE(line.size() > 4);
     std::vector<std::string> cells;
     const std::string body = line.substr(2, line.size() - 4);  // without the outer "| " and " |"
@@ -80,7 +82,7 @@ bool shows(const std::string& output, const std::string& message) {
 
 }  // namespace
 
-TEST_CASE("bad inputs: every row of the README's table is what cfw prints and returns, and cfw writes nothing") {
+TEST_CASE("bad inputs: every row of the table in docs/errors.md is what cfw prints and returns, and cfw writes nothing") {
   const std::vector<Row> rows = table_rows();
   REQUIRE(rows.size() >= 60);
   const fs::path directory = cfw::test::source_path("tests/bad_inputs");
@@ -91,7 +93,7 @@ TEST_CASE("bad inputs: every row of the README's table is what cfw prints and re
   for (const Row& row : rows) {
     // Every command takes --output (a JSON file; cfw plot's figure directory): none may appear.
     const cfw::test::CommandResult result = cfw::test::run_cli(row.command + " --output _output");
-    INFO("README.md:" << row.line << ": cfw " << row.command << "\n" << result.output);
+    INFO(kTableFile << ":" << row.line << ": cfw " << row.command << "\n" << result.output);
     CHECK(result.exit_code == row.exit_code);
     CHECK(shows(result.output, row.message));
     CHECK(result.output.find("internal error") == std::string::npos);
@@ -101,7 +103,7 @@ TEST_CASE("bad inputs: every row of the README's table is what cfw prints and re
   fs::current_path(previous);
 }
 
-TEST_CASE("bad inputs: every file in tests/bad_inputs has a row in the README's table") {
+TEST_CASE("bad inputs: every file in tests/bad_inputs has a row in the table of docs/errors.md") {
   std::string commands;  // every word of every command, "points=FILE" giving FILE too
   for (const Row& row : table_rows()) commands += " " + row.command + " ";
   std::replace(commands.begin(), commands.end(), '=', ' ');

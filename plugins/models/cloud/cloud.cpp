@@ -1,5 +1,5 @@
 // Point cloud model: per link, point masses at positions the user gives in the link frame L_i
-// (option points=FILE, format in points_file.hpp and README.md). The design variables are the
+// (option points=FILE, format in points_file.hpp and docs/plugins.md). The design variables are the
 // masses, k_i per link. The start point is the least-norm equimomental solution: of all masses m
 // with A m = phi (A the 10 x k matrix of the points' unit parameters, phi the link's ten inertial
 // parameters), the one of least |m|, from a complete orthogonal decomposition of A. When A m = phi
@@ -18,7 +18,7 @@ class CloudModel final : public cfw::point_set::PointSetModel {
     using cfw::OptionType;
     std::vector<cfw::OptionSpec> options{
         {"points", OptionType::text, "",
-         "YAML file of each link's point positions in its frame L_i, m (required; format in README.md, Models)", {},
+         "YAML file of each link's point positions in its frame L_i, m (required; format in docs/plugins.md, Models)", {},
          {}, cfw::FileRole::input}};
     for (auto& spec : cfw::point_set::mass_options()) options.push_back(spec);
     return {cfw::PluginKind::model, "cloud", "1.0.0",
