@@ -1,5 +1,5 @@
 // Benchmark of the default job (the paper's PUMA problem): prints medians of repeated runs.
-// Not a test: run build/bin/cfw_bench and copy the figures into README.md ("Performance").
+// Not a test: run build/bin/cfw_bench and copy the figures into docs/performance.md, with the commit they come from.
 //   cfw_bench              the default run (well under a minute): regressor, evaluations, the
 //                          reaction pass against KDL, direct evaluation, solves, the whole CLI
 //   cfw_bench --scaling    also the scaling sweep: regressor build and evaluation against the

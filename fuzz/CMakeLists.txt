@@ -1,4 +1,4 @@
-# libFuzzer targets, one per parser (scripts/fuzz.sh builds and runs them; README "Fuzzing").
+# libFuzzer targets, one per parser (scripts/fuzz.sh builds and runs them; docs/development.md, "Fuzzing").
 # Configured with -DCFW_BUILD_FUZZERS=ON and clang, which also builds everything else here with
 # ASan, UBSan and libFuzzer's coverage (top-level CMakeLists.txt).
 set(CFW_APP_DIR ${PROJECT_SOURCE_DIR}/apps/cfw)

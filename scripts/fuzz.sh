@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libFuzzer on every parser (README "Fuzzing"): builds fuzz/ with clang, ASan and UBSan in
+# libFuzzer on every parser (docs/development.md, "Fuzzing"): builds fuzz/ with clang, ASan and UBSan in
 # build-fuzz (only the targets and the plugins the case-file target loads), seeds each target from
 # fuzz/seed_corpus.sh, and runs each for SECONDS (default 20). Any crash, hang (> 10 s on one
 # input), memory blow-up (> 2 GB), leak, sanitizer report or exception of a type the CLI would

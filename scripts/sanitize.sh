@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The whole test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (README "CI",
+# The whole test suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (docs/development.md, "CI",
 # "Sanitizers"): configures and builds BUILD_DIR (default build-asan; -O1, without the bench
 # program, which ctest does not run), then runs ctest with every sanitizer report fatal. The only
 # suppressions are third-party ones, each documented in scripts/sanitizer.supp.

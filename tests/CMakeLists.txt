@@ -171,7 +171,7 @@ add_dependencies(test_bench fixture_mumps_a fixture_mumps_b)
 add_dependencies(test_faults cfw_cli fixture_faulty_model fixture_faulty_objective fixture_faulty_solver
   cfw_model_sevenpoint cfw_objective_rms cfw_objective_max cfw_solver_ipopt cfw_solver_nlopt)
 
-# The README's example commands and their outputs (```console blocks) against the real CLI.
+# The example commands and outputs of README.md and docs/ (```console blocks) against the real CLI; docs/plugins.md's option tables.
 add_executable(test_readme test_readme.cpp)
 target_link_libraries(test_readme PRIVATE cfw_test_main)
 add_test(NAME readme COMMAND test_readme)

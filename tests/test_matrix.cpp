@@ -28,7 +28,7 @@ Trajectory coarse_trajectory() {
 // The five objectives at their default options (sum: one term of each other), recomputed from a
 // robot's direct Newton-Euler wrenches: RMS over the samples (uniform weights, one task), the
 // drive torque about z, the trapezoid rule for c_k = (2/T) int v(t) e^(-2 pi i k t/T) dt, peaks
-// over the samples; an amplitude below the epigraph floor counts as the floor (README, Objectives).
+// over the samples; an amplitude below the epigraph floor counts as the floor (docs/plugins.md, Objectives).
 struct DirectValues {
   double rms = 0, torque = 0, harmonic = 0, max = 0;
   double of(const std::string& objective) const {
@@ -131,7 +131,7 @@ OptionAssignments options_for(const std::string& solver, const std::string& obje
 }
 
 // SLSQP stops early (FTOL) on the cloud's 66 non-negative point masses: its z is up to 1.2e-3
-// above Ipopt's certified optimum, and on harmonic it ends 2e-5 outside the mass rows (README,
+// above Ipopt's certified optimum, and on harmonic it ends 2e-5 outside the mass rows (docs/design.md,
 // Certificates). There Ipopt alone is required to agree with the recomputation and be certified,
 // and SLSQP's design only to stay above Ipopt's bound.
 bool slsqp_stops_early(const ModelCase& model) { return model.name == "cloud"; }
@@ -142,7 +142,7 @@ void check_combination(const ModelCase& model, const std::string& objective) {
   for (const OptimizationResult* r : {&ipopt, &slsqp}) {
     INFO(model.name << " x " << objective << ", " << r->summary.brief());
     INFO(r->certificate.describe());
-    if (std::getenv("CFW_MATRIX_VERBOSE"))  // every result in one line: how README's gaps were measured
+    if (std::getenv("CFW_MATRIX_VERBOSE"))  // every result in one line: how the gaps of docs/design.md were measured
       MESSAGE(model.name << " x " << objective << " " << r->summary.solver << ": z " << fmt::format("{:.9g}", r->optimized_objective)
                          << ", " << r->certificate.describe());
     if (r == &slsqp && slsqp_stops_early(model)) {
@@ -157,7 +157,7 @@ void check_combination(const ModelCase& model, const std::string& objective) {
     CHECK(r->certificate.lower_bound <= std::min(ipopt.optimized_objective, slsqp.optimized_objective) * (1 + 1e-8));
     // The dual is built from the point's (polished) first-order conditions; SLSQP's points on
     // peaks are too rough for it (gaps 1e-6 to 1.5e-4), and polishing does not treat several
-    // active samples (README, Certificates): there only Ipopt's point is required certified.
+    // active samples (docs/design.md, Certificates): there only Ipopt's point is required certified.
     if (r == &ipopt || !has_peaks(objective)) {
       CHECK(r->certificate.certified());
       CHECK(r->certificate.gap <= kCertifiedGap);

@@ -443,7 +443,7 @@ TEST_CASE("models: options are declared with help text; bad values are OptionErr
 }
 
 // Full solves on the PUMA with the paper's job (eq. 28 trajectory, rms with weights 0.5/0.5).
-// The values are recorded in README.md, Models.
+// The values are recorded in docs/plugins.md, Models.
 
 TEST_CASE("eightpoint: ipopt and slsqp agree, at sevenpoint's optimum 394.597114 with signed masses") {
   const double seven = solve("sevenpoint", {}, "ipopt").optimized_objective;

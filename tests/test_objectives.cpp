@@ -542,14 +542,14 @@ TEST_CASE("harmonic: ipopt and slsqp agree on the PUMA, and the optimum is the t
   }
   CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
   // Forces only, the optimum has no vanishing amplitude, and the kernel certifies it (with
-  // vanishing ones, at kinks, its certificate cannot: see README.md, Objectives).
+  // vanishing ones, at kinks, its certificate cannot: see docs/plugins.md, Objectives).
   const OptimizationResult forces = solve("harmonic", {{"moment_weight", "0"}}, "ipopt", {});
   check_solved(forces);
   CHECK(forces.certificate.certified());
 }
 
 TEST_CASE("max: ipopt and slsqp agree on the PUMA, and the optimum is the peak of direct Newton-Euler") {
-  // 201 samples of eq. (28): 12 peak variables and 2412 constraint rows (1001 samples: see README.md).
+  // 201 samples of eq. (28): 12 peak variables and 2412 constraint rows (1001 samples: see docs/performance.md).
   const OptimizationResult ipopt = solve("max", {}, "ipopt", kIpoptForPeaks, 201);
   const OptimizationResult slsqp = solve("max", {}, "nlopt", {{"algorithm", "slsqp"}}, 201);
   const Vector half = Vector::Constant(6, 0.5);

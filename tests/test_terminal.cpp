@@ -27,7 +27,7 @@ std::string read_file(const fs::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
-// The file's bytes with the documented timing fields removed (README "Determinism"). Parsed
+// The file's bytes with the documented timing fields removed (docs/commands.md, "Determinism"). Parsed
 // keeping the key order, so that dumping the unchanged document gives the file's bytes back
 // (checked): what is compared is the output as written, less those fields only.
 std::string without_timings(const fs::path& path, const std::function<void(ordered&)>& remove) {
@@ -128,7 +128,7 @@ TEST_CASE("determinism: cfw bench writes the same JSON and CSV bytes with 1 or 2
   const std::string json = without_timings(dir / "a.json", remove_bench_timings);
   CHECK(without_timings(dir / "b.json", remove_bench_timings) == json);
   CHECK(without_timings(dir / "c.json", remove_bench_timings) == json);
-  // Columns 14-20 are the timings (README "cfw bench", Outputs).
+  // Columns 14-20 are the timings (docs/bench.md, Outputs).
   const std::string csv = without_columns(dir / "a.csv", 14, 20);
   CHECK(csv.find("seconds") == std::string::npos);
   CHECK(csv.find("ratio_evaluations") != std::string::npos);

@@ -53,7 +53,7 @@ using nlohmann::json;
 
 namespace {
 
-// --- documented constants (README.md, "cfw bench") ---------------------------------------------
+// --- documented constants (docs/bench.md) ---------------------------------------------
 
 constexpr int kDefaultRepetitions = 3;
 constexpr double kDefaultTolerance = 1e-6;  // relative objective gap above which a result is a failure
@@ -468,7 +468,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
         validated(c.objective_options, s.at(objective_node, field + ".objective"), [&](const OptionAssignments& o) {
           return std::shared_ptr<void>(registry.create_objective(c.objective, o));
         });
-    // evaluation: regressor (default) or direct (README.md, "Performance"); direct takes rms only.
+    // evaluation: regressor (default) or direct (docs/performance.md); direct takes rms only.
     if (const YAML::Node value = node["evaluation"]) {
       const std::string where = s.at(value, field + ".evaluation");
       c.request.evaluation = parse_evaluation(text(s, value, field + ".evaluation"), where);
@@ -478,7 +478,7 @@ Plan read_plan(const Settings& settings, const PluginRegistry& registry) {
         throw OptionError(fmt::format("{}: {}", where, e.what()));
       }
     }
-    // time_limit: seconds for each solve, as cfw run --time-limit (README.md, "Misbehaving plugins").
+    // time_limit: seconds for each solve, as cfw run --time-limit (docs/errors.md, "Misbehaving plugins").
     // Up to .inf (no limit); NaN is refused (!(seconds > 0)).
     if (const YAML::Node value = node["time_limit"]) {
       double seconds = 0;
@@ -1286,7 +1286,7 @@ void prepare_outputs(OutputTransaction& outputs, const Settings& settings, const
 
 void add_options(CLI::App& command, Settings& settings) {
   command.add_option("case_file", settings.case_file,
-                     "case file (bench/cases/*.yaml; format in README.md); default: the default case set");
+                     "case file (bench/cases/*.yaml; format in docs/bench.md); default: the default case set");
   command.add_option("--solvers", settings.solvers,
                      "solvers, comma-separated: NAME or NAME:ALGORITHM (e.g. ipopt,nlopt:slsqp,nlopt:mma); default: "
                      "the case file's list");

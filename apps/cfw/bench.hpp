@@ -1,4 +1,4 @@
-// `cfw bench`: every case of a case file (bench/cases/*.yaml, format in README.md) solved by every
+// `cfw bench`: every case of a case file (bench/cases/*.yaml, format in docs/bench.md) solved by every
 // listed solver, repeated for timing; a table, JSON and CSV of the results, and Dolan-More
 // performance profiles over solve time and evaluations (drawn by plot.cpp). Jobs (case x solver)
 // run on a std::thread pool and, in an MPI build started by mpirun, round-robin over the ranks;

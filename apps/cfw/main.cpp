@@ -350,7 +350,7 @@ int describe_command(const std::string& name, const std::vector<std::string>& pl
 }
 
 // Only cfw bench divides its work over MPI ranks: any other command under mpirun -np N would run
-// N times over, N processes writing the same outputs. Refused on every rank (README.md, "MPI").
+// N times over, N processes writing the same outputs. Refused on every rank (docs/bench.md, "MPI").
 void refuse_mpi_launch(const std::string& command) {
   const int processes = cfw::bench::mpi_processes();
   if (processes > 1)
@@ -402,7 +402,7 @@ int main(int argc, char** argv) {
   run->add_option("--solver-opt", solver_options, "solver option key=value (repeatable)");
   run->add_option("--evaluation", evaluation,
                   "regressor (default) or direct: Newton-Euler over all samples at every evaluation, "
-                  "finite-difference gradients (rms only; for comparison, see README Performance)")
+                  "finite-difference gradients (rms only; for comparison, see docs/performance.md)")
       ->check(CLI::IsMember({"regressor", "direct"}));
   run->add_option("--time-limit", time_limit,
                   "wall-clock seconds for the optimisation, > 0 (inf or >= 1e9: no limit); then the best point is "

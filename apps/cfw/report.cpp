@@ -188,7 +188,7 @@ std::string not_converged_text(const OptimizationRequest& request, const Optimiz
   // Ipopt (exact Hessians) certifies most often in tests/test_sweep.cpp; where even its point
   // is not certified the bound may be the weak side.
   const std::string hint = request.solver == "ipopt"
-                               ? "a tighter tol does not help here; see README, Certificates, for the known cases "
+                               ? "a tighter tol does not help here; see docs/design.md, Certificates, for the known cases "
                                  "(e.g. max at 1001 samples certifies at 201)"
                                : "try --solver ipopt, whose optima certify most often";
   return fmt::format("solver {} reported {} ({}) but cfw does not accept it: {} ({}); {}", request.solver,
@@ -306,7 +306,7 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
         {"history", history}}},
       {"certificate", certificate_json(result.certificate)},
       {"plugins", plugins_json(result.plugins)},
-      // The only fields that differ between two runs of the same command (README "Determinism").
+      // The only fields that differ between two runs of the same command (docs/commands.md, "Determinism").
       {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
   return outputs::json_text(document);

@@ -3,7 +3,7 @@
 // gradients and no Hessian -- the way the paper's MATLAB set-up evaluates it. Its reactions come
 // from reaction_wrenches (dynamics.cpp), which shares only the joint transforms with the regressor,
 // so it doubles as a cross-check of the Gram matrices; `cfw bench` measures what the regressor
-// saves (README.md, "Performance").
+// saves (docs/performance.md).
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 

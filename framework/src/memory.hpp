@@ -8,7 +8,7 @@
 namespace cfw {
 
 // The limit in bytes: CFW_MEMORY_LIMIT (bytes, or with a suffix K, M, G or T: powers of 1024),
-// else the lesser of 8 GiB and half the physical memory (README.md, "Memory").
+// else the lesser of 8 GiB and half the physical memory (docs/commands.md, "Memory").
 double memory_limit();
 
 // Throws InputError when `bytes` (what `what` needs) exceeds memory_limit().

@@ -73,7 +73,7 @@ bool in_range(const OptionRange& range, double value) {
   return (range.min_open ? value > range.min : value >= range.min) && value <= range.max;
 }
 
-// The declared range, checked here for every plugin (README.md, "Plugin options").
+// The declared range, checked here for every plugin (docs/plugins.md).
 std::string out_of_range_reason(const OptionRange& range, const std::vector<double>& values) {
   for (const double value : values)
     if (!in_range(range, value))

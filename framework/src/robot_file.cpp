@@ -1,4 +1,4 @@
-// The native robot file (YAML); the format is documented in README.md.
+// The native robot file (YAML); the format is documented in docs/formats.md.
 #include "yaml_fields.hpp"
 
 #include <cfw/io.hpp>

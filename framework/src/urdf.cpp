@@ -38,7 +38,7 @@ struct XmlIndex {
   [[noreturn]] void fail_joint(const std::string& joint, const std::string& what) const { fail(joint_line, joint, what); }
 };
 
-// Deeper element nesting is refused before parsing (README.md, "Robot files"): URDFs need a
+// Deeper element nesting is refused before parsing (docs/formats.md, "Robot (URDF)"): URDFs need a
 // handful of levels, and TinyXML parses by recursion (100 000 levels overflow its stack, and its
 // time grows with the square of the depth).
 constexpr int kMaxXmlDepth = 100;

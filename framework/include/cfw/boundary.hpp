@@ -1,6 +1,6 @@
 // The kernel's boundary with plugins. Every call the kernel makes into a plugin goes through
 // call_plugin, so that whatever the plugin throws becomes a PluginError naming the plugin and the
-// call, and so that a call that never returns can be named by the watchdog (README.md,
+// call, and so that a call that never returns can be named by the watchdog (docs/errors.md,
 // "Misbehaving plugins"). Problem checks the results of the objective's evaluations.
 #pragma once
 

@@ -11,7 +11,7 @@
 //   std::cout << report.text();
 //   return report.passed() ? 0 : 1;
 //
-// What is checked (see README.md, "SDK"):
+// What is checked (see docs/sdk.md):
 //  - info and descriptor: the name is [a-z][a-z0-9_]* and matches the file name
 //    cfw_<kind>_<name>.so, the kind matches, version and summary are present; the descriptor's
 //    handshake fields and factories agree with its kind (check_descriptor);

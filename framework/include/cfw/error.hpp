@@ -38,7 +38,7 @@ class PluginError : public Error {
 
 // Thrown by Problem's evaluations once the time limit of a solve has passed: the kernel's stop
 // for solvers that do not keep to the limit themselves. Solver plugins let it through (as every
-// cfw::Error); the kernel then reports the best point evaluated (README.md, "Misbehaving plugins").
+// cfw::Error); the kernel then reports the best point evaluated (docs/errors.md, "Misbehaving plugins").
 class TimeLimitReached : public Error {
  public:
   explicit TimeLimitReached(const std::string& message);

@@ -13,7 +13,7 @@ namespace cfw {
 struct PluginInfo;
 using OptionAssignments = std::vector<std::pair<std::string, std::string>>;
 
-// Input files larger than this are refused (README.md, "Input files"): no robot, trajectory or
+// Input files larger than this are refused (docs/formats.md, "Robot"): no robot, trajectory or
 // case file comes near it, and /dev/zero-like inputs must not fill the memory.
 inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
 

@@ -80,7 +80,7 @@ class Objective {
   // that set). The kernel calls this before the first solve at the start point, then at each
   // solution; an objective that screens chooses its first working set on the first call and
   // afterwards adds the rows of the full problem violated at x. Returns whether the working set
-  // changed: the kernel re-solves, warm-started, until it does not (README "Objectives", `max`).
+  // changed: the kernel re-solves, warm-started, until it does not (docs/plugins.md, "Objectives", `max`).
   // auxiliary_start(model x) must be feasible for the full problem: the kernel reports the
   // model variables solved for with those auxiliaries. The default never screens.
   virtual bool update_working_set(const VectorRef& /*x*/) { return false; }

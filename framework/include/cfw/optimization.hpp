@@ -15,7 +15,7 @@
 
 namespace cfw {
 
-// How the objective is evaluated during a solve (README.md, "Performance").
+// How the objective is evaluated during a solve (docs/performance.md).
 //   regressor: the objective plugin on the precomputed reactions (Gram matrices): an evaluation
 //     costs the same whatever the number of samples; exact gradients and Hessians.
 //   direct: every evaluation reruns direct Newton-Euler (reaction_wrenches) over all samples on
@@ -34,7 +34,7 @@ struct OptimizationRequest {
   std::function<void(long evaluation, double value)> on_evaluation;
   // Wall-clock seconds for set-up and solve (0 = none). The solver is given what is left
   // (Problem::seconds_left); past it Problem's evaluations throw TimeLimitReached and the result
-  // is the best point evaluated, status time_limit (README.md, "Misbehaving plugins").
+  // is the best point evaluated, status time_limit (docs/errors.md, "Misbehaving plugins").
   double time_limit = 0;
 };
 
@@ -53,7 +53,7 @@ struct LinkDesign {
 // converged (iteration_limit); conformance checks hold objectives to it.
 inline constexpr std::size_t kMaxScreeningRounds = 30;
 
-// Where the solve starts, and how that relates to the robot as given (README "Start point").
+// Where the solve starts, and how that relates to the robot as given (docs/plugins.md, "Start point").
 // The model's start (equimomental to the original) when it is a feasible design; otherwise the
 // feasible design whose inertial parameters are nearest to the original's: non-negative least
 // squares on the per-link scaled parameters (mass / m, first moment / (m L), inertia / (m L^2),

@@ -27,7 +27,7 @@ namespace cfw {
 //  - a contract changes meaning (the order of the ten inertial parameters, frames, what x holds).
 // Not a bump: new free functions or headers in libcfw (e.g. conformance.hpp), new plugins, kernel
 // internals. Host and plugins share one C++ runtime and libcfw: build plugins with the compiler,
-// standard library and Eigen that cfw was built with (README.md, SDK).
+// standard library and Eigen that cfw was built with (docs/sdk.md).
 // Version 2: Objective::use_factory and certificate_terms, Solver::capabilities, and Robot/Link with
 // joint placements (URDF, modified DH).
 // Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time

@@ -130,7 +130,7 @@ struct ChainSelection {
 };
 
 // Reads a robot file: URDF (.urdf), MJCF (.xml, <mujoco>) or the native YAML format (documented in
-// README.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
+// docs/formats.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
 Robot load_robot(const std::string& path, const ChainSelection& selection = {});
 Robot parse_robot(const std::string& text, const std::string& source_name);
 // The paper's PUMA 560 (data/robots/puma560.yaml, embedded at build time).

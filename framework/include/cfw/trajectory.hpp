@@ -49,7 +49,7 @@ Trajectory cycloidal_trajectory(const std::vector<CycloidalJoint>& joints, Index
 Trajectory default_trajectory(Index joints);
 // The default for `robot`: the same, except that a joint whose position limits do not hold that
 // travel starts at 0 clamped into its limits and moves pi (rad or m) toward its farther limit,
-// stopping at the limit (README "Trajectory"); mimic joints follow their leaders. A robot without
+// stopping at the limit (docs/formats.md, "Trajectory"); mimic joints follow their leaders. A robot without
 // limits or mimic joints gets default_trajectory(n).
 Trajectory default_trajectory(const Robot& robot);
 
@@ -94,7 +94,7 @@ void smooth_by_spline(const Vector& time, const Matrix& q, const Vector& noise, 
                       Matrix& qdd);
 
 // A trajectory file: YAML (.yaml/.yml: cycloidal, quintic, via points, or a CSV file to smooth;
-// see README.md) or CSV (time,q1..qn or time,q1..qn,qd1..qdn,qdd1..qddn). Angles of revolute
+// see docs/formats.md) or CSV (time,q1..qn or time,q1..qn,qd1..qdn,qdd1..qddn). Angles of revolute
 // joints are in radians in CSV files. A CSV header (first line, starting with `time`) may name the
 // columns by `joint_names` instead, in any order. Throws InputError naming the file, line and field.
 Trajectory load_trajectory(const std::string& path, Index joints, const std::vector<std::string>& joint_names = {});
