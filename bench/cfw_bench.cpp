@@ -147,7 +147,7 @@ std::vector<State> random_states(Index joints, Index count, unsigned seed) {
 }
 
 #ifdef CFW_BENCH_KDL
-using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as test_kdl builds it
+using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as crosscheck_kdl builds it
 using test::kdl_vector;
 #endif
 
@@ -169,7 +169,7 @@ void reaction_pass(const Robot& robot) {
   }
   KDL::JntArray torques(n);
   const KDL::Wrenches external(chain.getNrOfSegments(), KDL::Wrench::Zero());
-  // The two agree (tests/test_kdl.cpp checks it to 1e-9): the same work is timed.
+  // The two agree (tests/crosscheck_kdl.cpp checks it to 1e-9): the same work is timed.
   double worst = 0;
   for (Index k = 0; k < count; ++k) {
     solver.CartToJnt(kq[k], kqd[k], kqdd[k], external, torques);

@@ -25,15 +25,15 @@ literals() {
 }
 
 cp data/robots/*.yaml "$out/robot_yaml/"
-literals robot_yaml '(?m)^links:' tests/test_robot.cpp tests/test_cli.cpp tests/test_models.cpp
+literals robot_yaml '(?m)^links:' tests/unit_robot.cpp tests/cli_commands.cpp tests/plugins_models.cpp
 cp data/robots/*.urdf "$out/urdf/"
-literals urdf '<robot' tests/test_urdf.cpp tests/test_cli.cpp
+literals urdf '<robot' tests/unit_urdf.cpp tests/cli_commands.cpp
 cp data/trajectories/*.yaml "$out/trajectory_yaml/"
-literals trajectory_yaml '^type: ' tests/test_trajectory.cpp tests/test_cli.cpp
+literals trajectory_yaml '^type: ' tests/unit_trajectory.cpp tests/cli_commands.cpp
 printf 'type: csv\nfile: samples.csv\nsmoothing: [0.01, 0, 0, 0.1, 0, 0]\n' > "$out/trajectory_yaml/csv.yaml"
 printf 'type: tasks\ntasks:\n  - {name: a, trajectory: part.yaml, weight: 2}\n  - {name: b, trajectory: samples.csv}\n' \
   > "$out/trajectory_yaml/tasks.yaml"
-literals trajectory_csv '^[-0-9.,e\n time,q1d#]+$' tests/test_trajectory.cpp
+literals trajectory_csv '^[-0-9.,e\n time,q1d#]+$' tests/unit_trajectory.cpp
 printf 'time,q1\n0,0\n0.5,0.1\n1,0.4\n1.5,0.9\n2,1.6\n' > "$out/trajectory_csv/positions.csv"
 printf '0,0,0,1\n1,0.5,1,0\n2,1,1,-1\n3,1.5,0,0\n' > "$out/trajectory_csv/derivatives.csv"
 printf 'flag=true\ncount=7\nscale=1e-3\nlabel=a b\nmode=constraint\nweights=1,2.5,-3\nnative.tol=1e-8\n' \
@@ -49,7 +49,7 @@ done
 printf '%s\n%s\n%s\n%s\n' "$header" "$row0" "$row1" "$row2" > "$out/plot_csv/reactions.csv"
 printf '%s\n%s\n%s\n\f%s\n%s\n%s\n' "$header" "$row0" "$row1" "$header" "$row0" "$row1" > "$out/plot_csv/run"
 cp bench/cases/*.yaml "$out/case_file/"
-literals case_file '(?m)^cases:' tests/test_bench.cpp
+literals case_file '(?m)^cases:' tests/cli_bench.cpp
 printf 'solvers: [ipopt]\ncases:\n  - {name: arm, robot: robot.yaml, trajectory: trajectory.yaml, model: sevenpoint, objective: rms}\n' \
   > "$out/case_file/local.yaml"
 

@@ -1,5 +1,5 @@
 // A cfw robot as an Orocos KDL chain, built from each link's DH parameters (see the top of
-// tests/test_kdl.cpp for the conventions). Shared by test_kdl and cfw_bench; KDL is a test and
+// tests/crosscheck_kdl.cpp for the conventions). Shared by crosscheck_kdl and cfw_bench; KDL is a test and
 // benchmark dependency only.
 #pragma once
 
@@ -31,7 +31,7 @@ inline KDL::RigidBodyInertia kdl_inertia(const Link& link) {
 inline constexpr KDL::Joint::JointType kProbeJoints[6] = {KDL::Joint::TransX, KDL::Joint::TransY, KDL::Joint::TransZ,
                                                     KDL::Joint::RotX,   KDL::Joint::RotY,   KDL::Joint::RotZ};
 
-// The robot as a KDL chain (conventions: top of tests/test_kdl.cpp); with `probes`, six virtual joints at every
+// The robot as a KDL chain (conventions: top of tests/crosscheck_kdl.cpp); with `probes`, six virtual joints at every
 // joint frame, just before the real joint.
 inline KDL::Chain kdl_chain(const Robot& robot, bool probes = false) {
   KDL::Chain chain;

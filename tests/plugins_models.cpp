@@ -36,7 +36,7 @@ Parameters10 point_parameters(double mass, const Vector3& p) {
 
 // Writes a point file (the cloud / counterweight format) with every digit of every position.
 std::string write_points(const std::string& name, const PointSets& sets, const std::vector<std::string>& names = {}) {
-  std::string text = "# written by test_models\nlinks:\n";
+  std::string text = "# written by plugins_models\nlinks:\n";
   for (std::size_t i = 0; i < sets.size(); ++i) {
     text += i < names.size() ? fmt::format("  - name: {}\n    points:", names[i]) : "  - points:";
     if (sets[i].empty()) text += " []";
