@@ -1,5 +1,5 @@
 // Benchmark of the default job (the paper's PUMA problem): prints medians of repeated runs.
-// Not a test: run build/bin/cfw_bench and copy the figures into README.md ("Performance").
+// Not a test: run build/bin/cfw_bench and copy the figures into docs/performance.md, with the commit they come from.
 //   cfw_bench              the default run (well under a minute): regressor, evaluations, the
 //                          reaction pass against KDL, direct evaluation, solves, the whole CLI
 //   cfw_bench --scaling    also the scaling sweep: regressor build and evaluation against the
@@ -132,7 +132,7 @@ double gram_bytes(const Regressor& regressor) {
 }
 
 #ifdef CFW_BENCH_KDL
-using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as test_kdl builds it
+using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as crosscheck_kdl builds it
 using test::kdl_vector;
 #endif
 
@@ -156,7 +156,7 @@ void reaction_pass(const Robot& robot) {
   }
   KDL::JntArray torques(n);
   const KDL::Wrenches external(chain.getNrOfSegments(), KDL::Wrench::Zero());
-  // The two agree (tests/test_kdl.cpp checks it to 1e-9): the same work is timed.
+  // The two agree (tests/crosscheck_kdl.cpp checks it to 1e-9): the same work is timed.
   double worst = 0;
   for (Index k = 0; k < count; ++k) {
     solver.CartToJnt(kq[k], kqd[k], kqdd[k], external, torques);

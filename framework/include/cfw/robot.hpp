@@ -142,7 +142,7 @@ struct ChainSelection {
 };
 
 // Reads a robot file: URDF (.urdf), MJCF (.xml, <mujoco>) or the native YAML format (documented in
-// README.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
+// docs/formats.md). Throws InputError naming file, line, field; a selection for a YAML robot is an error.
 // `geometry` chooses the URDF elements read as link geometry (YAML robots: their geometry: lists).
 Robot load_robot(const std::string& path, const ChainSelection& selection = {}, const GeometryOptions& geometry = {});
 // A link's `geometry:` list is always read; `geometry` gives its package paths.

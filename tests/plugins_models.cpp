@@ -36,7 +36,7 @@ Parameters10 point_parameters(double mass, const Vector3& p) {
 
 // Writes a point file (the cloud / counterweight format) with every digit of every position.
 std::string write_points(const std::string& name, const PointSets& sets, const std::vector<std::string>& names = {}) {
-  std::string text = "# written by test_models\nlinks:\n";
+  std::string text = "# written by plugins_models\nlinks:\n";
   for (std::size_t i = 0; i < sets.size(); ++i) {
     text += i < names.size() ? fmt::format("  - name: {}\n    points:", names[i]) : "  - points:";
     if (sets[i].empty()) text += " []";
@@ -443,7 +443,7 @@ TEST_CASE("models: options are declared with help text; bad values are OptionErr
 }
 
 // Full solves on the PUMA with the paper's job (eq. 28 trajectory, rms with weights 0.5/0.5).
-// The values are recorded in README.md, Models.
+// The values are recorded in docs/plugins.md, Models.
 
 TEST_CASE("eightpoint: ipopt and slsqp agree, at sevenpoint's optimum 394.597114 with signed masses") {
   const double seven = solve("sevenpoint", {}, "ipopt").optimized_objective;
