@@ -82,7 +82,7 @@ TEST_CASE("plugins: a plugin that exits, crashes, aborts or throws while loading
                        PluginError);
   // The survey lists every plugin that loads and names each file that does not.
   const PluginSurvey survey = registry.survey();
-  CHECK(survey.plugins.size() == 12);
+  CHECK(survey.plugins.size() == 13);
   std::vector<std::string> failed;
   for (const PluginFailure& failure : survey.failures) failed.push_back(fs::path(failure.file).filename().string());
   CHECK(failed == std::vector<std::string>{"cfw_model_abort.so", "cfw_model_exit.so", "cfw_model_info_throws.so",
