@@ -20,8 +20,5 @@ cmake --build "$build" -j"$(nproc)" >> "$log" 2>&1 || { tail -50 "$log"; exit 1;
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:exitcode=86:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=86:suppressions=$supp"
 export LSAN_OPTIONS="exitcode=86:suppressions=$supp"
-# Open MPI unloads its components before exit: kept loaded, their leaks name the module the
-# suppressions match.
-export OMPI_MCA_mca_base_component_disable_dlclose=1
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"  # one test per core
 echo "sanitize: the test suite passes under ASan + UBSan ($build)"

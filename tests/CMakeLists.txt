@@ -77,7 +77,8 @@ add_dependencies(unit_certificate cfw_cli cfw_model_sevenpoint cfw_objective_rms
 add_executable(cli_outputs cli_outputs.cpp)
 target_link_libraries(cli_outputs PRIVATE cfw_test_main nlohmann_json::nlohmann_json)
 add_test(NAME cli_outputs COMMAND cli_outputs)
-add_dependencies(cli_outputs cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt)
+add_dependencies(cli_outputs cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt
+  fixture_faulty_solver)
 
 # Cross-checks of the reactions: against Orocos KDL (a test-only dependency; libcfw never links
 # it) and against closed forms and momentum balance.

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <cstdint>
 #include <fstream>
 #include <set>
@@ -470,8 +471,13 @@ cases:
 
 TEST_CASE("bench and run under mpirun: ranks that read other files, and any command but bench, are refused on every rank") {
   if (test::run_shell("command -v mpirun >/dev/null 2>&1").exit_code != 0) return;  // no MPI launcher here
-  const std::string mpirun =
+  std::string mpirun =
       std::string("mpirun -np 2 --oversubscribe") + (::getuid() == 0 ? " --allow-run-as-root" : "") + " ";
+  // Open MPI keeps what its start-up allocates until exit, from threads of its own and in libraries
+  // without frame pointers, so LeakSanitizer reports it and no suppression can name it: under the
+  // sanitizers (scripts/sanitize.sh) the ranks run without leak detection. Every other test checks
+  // the same bench code for leaks without mpirun.
+  if (const char* asan = std::getenv("ASAN_OPTIONS")) mpirun += "-x ASAN_OPTIONS=" + std::string(asan) + ":detect_leaks=0 ";
   const fs::path dir = test::fresh_directory("bench_mpi_inputs");
   const std::string cases = "solvers: [nlopt:slsqp]\ncases:\n  - {name: a, model: sevenpoint, objective: rms}\n";
   test::write_file(dir / "case_0.yaml", "description: rank 0's\n" + cases);

@@ -266,17 +266,19 @@ TEST_CASE("outputs: OutputTransaction replaces every file or none, and reports t
 
 TEST_CASE("outputs: SIGTERM and SIGINT remove every temporary and end gnuplot; exit 143 and 130") {
   const fs::path dir = test::fresh_directory("outputs_signal");
-  SUBCASE("while run/analyze computes, its --csv temporaries already made") {
-    // 10^6 samples: the reactions and the 70 MB CSV take seconds, the temporaries exist from the start.
-    test::write_file(dir / "long.yaml", "type: cycloidal\nsamples: 1000000\nperiod: 10\nend: 3\n");
+  SUBCASE("while run computes, its --csv temporaries already made") {
+    // A solver that sleeps in solve(): the temporaries exist from before the solve, however slow the
+    // set-up (a sanitizer build), and the run is still computing when the signal comes.
     for (const int signal : {SIGTERM, SIGINT}) {
       const fs::path csv = dir / "csv";
-      const pid_t pid = spawn_cfw({"analyze", "--trajectory", (dir / "long.yaml").string(), "--csv", csv.string(),
-                                   "--output", (dir / "a.json").string()});
+      const pid_t pid = spawn_cfw({"run", "--plugin-path", std::string(CFW_FIXTURE_DIR) + "/faults", "--model",
+                                   "sevenpoint", "--objective", "rms", "--solver", "faulty", "--solver-opt",
+                                   "fault=sleep", "--solver-opt", "call=solve", "--csv", csv.string(), "--output",
+                                   (dir / "a.json").string()});
       REQUIRE(wait_until(pid, [&] { return has_temporary(csv) && has_temporary(dir); }));
       ::kill(pid, signal);
       CHECK(exit_status(pid) == 128 + signal);
-      CHECK(entries(dir) == std::set<std::string>{"long.yaml"});  // the CSV directory it made is gone too
+      CHECK(entries(dir).empty());  // the CSV directory it made is gone too
     }
   }
   SUBCASE("while gnuplot draws: the .cfw-plot directory removed, gnuplot ended") {
