@@ -429,6 +429,9 @@ int help_command(const CLI::App& app, const std::string& command) {
 
 int main(int argc, char** argv) {
   cfw::handle_termination_signals();  // before any thread starts
+  // Whole lines on stdout before each message on stderr, in a pipe as at a terminal (a report longer
+  // than stdio's buffer was otherwise cut by the error line that follows it).
+  std::setvbuf(stdout, nullptr, _IOLBF, BUFSIZ);
   CLI::App app{"cfw: joint reaction forces of serial manipulators, and link mass designs that minimise them"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cfw 0.1.0");
