@@ -197,3 +197,18 @@ add_executable(plugins_density plugins_density.cpp)
 target_link_libraries(plugins_density PRIVATE cfw_test_main nlohmann_json::nlohmann_json cfw_mujoco)
 add_test(NAME plugins_density COMMAND plugins_density)
 add_dependencies(plugins_density cfw_cli cfw_model_density cfw_model_eightpoint cfw_objective_rms cfw_solver_ipopt)
+
+# The longest suites first, so that `ctest -j2` in a fresh build tree (no CTestCostData.txt yet:
+# CI) does not start one of them last on an otherwise idle core. The costs are their Release
+# seconds on the 2-core machine (commit 54f4395), plugins_density and cli_bad_inputs raised for
+# their sanitizer times (100 s, 53 s); ctest orders by them, nothing else reads them.
+set_tests_properties(crosscheck_matrix PROPERTIES COST 66)
+set_tests_properties(plugins_objectives PROPERTIES COST 55)
+set_tests_properties(crosscheck_sweep PROPERTIES COST 46)
+set_tests_properties(unit_optimization PROPERTIES COST 27)
+set_tests_properties(cli_bench PROPERTIES COST 23)
+set_tests_properties(unit_screening PROPERTIES COST 22)
+set_tests_properties(plugins_models PROPERTIES COST 21)
+set_tests_properties(plugins_density PROPERTIES COST 60)
+set_tests_properties(cli_bad_inputs PROPERTIES COST 40)
+set_tests_properties(unit_faults PROPERTIES COST 13)
