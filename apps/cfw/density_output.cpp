@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 namespace cfw::density_output {
 
@@ -91,21 +92,26 @@ plot::Drawing drawing(const Robot& robot, const OptimizationResult& result) {
     const Grid grid = grid_of(*field);
     const std::string name = figure_stems(robot)[static_cast<std::size_t>(i)];
     std::string commands = fmt::format(
-        "set multiplot layout 1,3 title {}\nset size ratio -1\nset palette defined (0 'white', 1 '#fdd49e', 2 "
+        "set multiplot layout 1,3 title {}\nset size ratio -1\nset palette defined (0 '#e0e0e0', 1 '#fdd49e', 2 "
         "'#ef6548', 3 '#7f0000')\nset cblabel 'kg/m^2'\n",
-        plot::quote(fmt::format("link {}: density integrated along each axis ({}, voxels of {:g} m)",
+        plot::quote(fmt::format("link {}: density integrated along each axis ({}, voxels of {:g} m; grey: region without material)",
                                 robot.links[static_cast<std::size_t>(i)].name, field->region, field->voxel_size)));
     for (int along = 0; along < 3; ++along) {
       const int u = (along + 1) % 3, v = (along + 2) % 3;
       // Sum over the projected axis: kg/m^2 on the (u, v) cells.
-      Matrix areal = Matrix::Zero(grid.cells[u], grid.cells[v]);
-      for (std::size_t k = 0; k < grid.index.size(); ++k)
-        areal(grid.index[k][u], grid.index[k][v]) += field->density[static_cast<Index>(k)] * field->voxel_size;
+      // Cells that no voxel of the region projects onto are NaN, which gnuplot leaves blank, so that
+      // the region's outline shows (grey where it holds no material).
+      Matrix areal = Matrix::Constant(grid.cells[u], grid.cells[v], std::numeric_limits<double>::quiet_NaN());
+      for (std::size_t k = 0; k < grid.index.size(); ++k) {
+        double& cell = areal(grid.index[k][u], grid.index[k][v]);
+        cell = (std::isnan(cell) ? 0.0 : cell) + field->density[static_cast<Index>(k)] * field->voxel_size;
+      }
       std::string data;
       for (Index a = 0; a < areal.rows(); ++a) {
         for (Index b = 0; b < areal.cols(); ++b)
-          data += fmt::format("{:.9g} {:.9g} {:.9g}\n", grid.lowest[u] + a * field->voxel_size,
-                              grid.lowest[v] + b * field->voxel_size, areal(a, b));
+          data += fmt::format("{:.9g} {:.9g} {}\n", grid.lowest[u] + a * field->voxel_size,
+                              grid.lowest[v] + b * field->voxel_size,
+                              std::isnan(areal(a, b)) ? std::string("NaN") : fmt::format("{:.9g}", areal(a, b)));
         data += "\n";
       }
       const std::string file = fmt::format("{}_{}.dat", name, kAxes[along]);
