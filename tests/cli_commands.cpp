@@ -264,12 +264,21 @@ TEST_CASE("cli: run refuses inputs whose reactions overflow at load, naming the 
   check_refused(kRun + " --robot " + quoted(dir / "heavy.yaml"), 2,
                 (dir / "heavy.yaml").string() + ": gravity (0 0 -1e+300) m/s^2: the joint reactions at t = 0 s (sample 1) "
                 "are too large for doubles");
-  // Finite squares still pass, and the report prints them short (a 4-decimal 3.75e151 was 152 digits).
-  test::write_file(dir / "large.yaml", puma_with("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e150]"));
+  // Squares that are finite but whose sums and products are not: `run` ended in a segfault inside
+  // the certificate (exit 139) from about -1e108 to -1e153; refused at load above 1e50 N.
+  for (const char* gravity : {"-1e120", "-1e150"}) {
+    test::write_file(dir / "huge.yaml", puma_with("gravity: [0, 0, -9.81]", fmt::format("gravity: [0, 0, {}]", gravity)));
+    check_refused(kRun + " --robot " + quoted(dir / "huge.yaml"), 2,
+                  fmt::format("{}: gravity (0 0 {}) m/s^2: the joint reactions at t = 0 s (sample 1) are too large for "
+                              "doubles (above 1e+50 N or N m",
+                              (dir / "huge.yaml").string(), gravity == std::string("-1e120") ? "-1e+120" : "-1e+150"));
+  }
+  // Large reactions below the limit pass, and the report prints them short (a 4-decimal 3.75e41 had 42 digits).
+  test::write_file(dir / "large.yaml", puma_with("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e40]"));
   const test::CommandResult large = test::run_cli("analyze --robot " + quoted(dir / "large.yaml"));
   INFO(large.output);
   CHECK(large.exit_code == 0);
-  CHECK(large.output.find("     1  3.7504e+151") != std::string::npos);
+  CHECK(large.output.find("     1   3.7504e+41") != std::string::npos);
   CHECK(large.output.find("0000000000") == std::string::npos);
   test::write_file(dir / "fast.yaml", "type: cycloidal\nperiod: 1e-100\n");
   check_refused(kRun + " --trajectory " + quoted(dir / "fast.yaml"), 2,

@@ -157,6 +157,19 @@ TEST_CASE("outputs: an output that is an input, or another output, is refused be
                 quoted(points),
             2, "--output '" + points.string() + "' is the same file as the model cloud: option points '");
   }
+  SUBCASE("a mesh the robot's geometry reads") {
+    const fs::path urdf = dir / "arm.urdf", mesh = dir / "hull.stl";
+    fs::copy_file(test::source_path("tests/data/example-robot-data/robots/bravo7_description/meshes/RS2-161_convex_hull.stl"), mesh);
+    test::write_file(urdf, "<robot name=\"arm\"><link name=\"base\"/><link name=\"l1\"><inertial><mass value=\"1\"/>"
+                           "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+                           "<collision><geometry><mesh filename=\"hull.stl\"/></geometry></collision></link>"
+                           "<joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"l1\"/>"
+                           "<axis xyz=\"0 0 1\"/></joint></robot>\n");
+    const std::string mesh_bytes = read_file(mesh);
+    refused("analyze --robot " + quoted(urdf) + " --output " + quoted(mesh), 2,
+            "--output '" + mesh.string() + "' is the same file as the mesh file '" + mesh.string() + "'");
+    CHECK(read_file(mesh) == mesh_bytes);
+  }
   SUBCASE("bench: the case file, and two outputs in one file") {
     test::write_file(cases, "cases:\n  - {name: a, model: sevenpoint, objective: rms}\n");
     const std::string case_text = read_file(cases);

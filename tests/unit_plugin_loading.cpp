@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -124,6 +126,15 @@ TEST_CASE("plugins: files and directories others can write to are refused, unles
   fs::permissions(dir, fs::perms::others_write, fs::perm_options::add);
   CHECK(refusal().find(dir.string() + ": the plugin directory is writable by others (mode 0") == 0);
   CHECK(refusal().find("--allow-untrusted-plugins") != std::string::npos);
+  fs::permissions(dir, fs::perms::others_write, fs::perm_options::remove);
+  // Owned by another user who is not root (as ssh treats key files): only root can give a file away.
+  if (::geteuid() == 0) {
+    REQUIRE(::chown((dir / "cfw_model_sevenpoint.so").c_str(), 65534, 65534) == 0);  // nobody
+    CHECK(refusal().find((dir / "cfw_model_sevenpoint.so").string() +
+                         ": the plugin file is owned by user 65534, neither root nor the current user") == 0);
+  } else {
+    MESSAGE("not root: the other-owner case is not run");
+  }
   // Allowed explicitly, it loads; the refusal is the registry's, not the file's.
   CHECK(PluginRegistry({dir.string()}, {true}).find(PluginKind::model, "sevenpoint").file ==
         (dir / "cfw_model_sevenpoint.so").string());

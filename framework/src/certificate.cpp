@@ -315,7 +315,7 @@ std::optional<Vector> polish(const std::vector<NormTerm>& terms, const std::vect
       std::vector<std::size_t> on;
       for (std::size_t j = 0; j < norms[k].size(); ++j)
         if (active_block(norms[k][j], peak, 1e-6)) on.push_back(j);
-      if (on.size() > 1) return std::nullopt;
+      if (on.size() != 1) return std::nullopt;  // none: non-finite norms
       const Matrix& map = terms[k].blocks[on[0]];
       const auto B = map.leftCols(m);
       if (kink) {

@@ -129,10 +129,12 @@ RmsTable rms_table(const ReactionHistory& history) {
 
 namespace {
 
-// Finite reactions whose squares are finite too: the RMS values and the objectives square them.
+// Reactions below kLargestReaction (N, N m; docs/formats.md): the objectives sum their squares
+// over up to 10^6 samples, and the certificate multiplies those sums again, so finite squares
+// are not enough (gravity -1e120 on the PUMA overflowed inside the certificate).
 bool finite_reactions(const Robot& robot, const VectorRef& q, const VectorRef& qd, const VectorRef& qdd) {
   for (const Wrench& w : reaction_wrenches(robot, q, qd, qdd))
-    if (!std::isfinite(w.head<3>().squaredNorm()) || !std::isfinite(w.tail<3>().squaredNorm())) return false;
+    if (!(w.head<3>().norm() <= kLargestReaction) || !(w.tail<3>().norm() <= kLargestReaction)) return false;
   return true;
 }
 
@@ -176,9 +178,10 @@ void check_finite_reactions(const Robot& robot, const Trajectory& trajectory) {
     const Vector q = trajectory.q.row(s).transpose(), qd = trajectory.qd.row(s).transpose(),
                  qdd = trajectory.qdd.row(s).transpose();
     if (finite_reactions(robot, q, qd, qdd)) continue;
-    throw InputError(fmt::format("{}: the joint reactions at t = {} s (sample {}) are too large for doubles (their "
-                                 "squares overflow)",
-                                 overflowing_input(robot, trajectory, q, qd, qdd), trajectory.time[s], s + 1));
+    throw InputError(fmt::format("{}: the joint reactions at t = {} s (sample {}) are too large for doubles (above "
+                                 "{:g} N or N m, where the objectives' sums of squares overflow)",
+                                 overflowing_input(robot, trajectory, q, qd, qdd), trajectory.time[s], s + 1,
+                                 kLargestReaction));
   }
 }
 

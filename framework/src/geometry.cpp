@@ -3,6 +3,7 @@
 
 #include <cfw/error.hpp>
 #include <cfw/geometry.hpp>
+#include <cfw/io.hpp>
 #include <cfw/least_squares.hpp>
 #include <cfw/robot.hpp>
 
@@ -319,8 +320,18 @@ Shape read_mesh(const std::string& file, const Vector3& scale, const std::string
   Assimp::Importer importer;
   // ROS convention: a COLLADA file's axes are the link's, whatever its up_axis says (its unit applies).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(file, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                                     aiProcess_SortByPType);
+  // Read as every input file is (regular, at most kMaxInputFileBytes, remembered so that no output
+  // replaces it), then parsed from memory; the extension tells assimp the format.
+  std::string bytes;
+  try {
+    bytes = read_text_file(file, "mesh");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", what, e.what()));
+  }
+  const std::string extension = std::filesystem::path(file).extension().string();
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_Triangulate |
+                                                         aiProcess_PreTransformVertices | aiProcess_SortByPType,
+                                                     extension.empty() ? "" : extension.c_str() + 1);
   if (scene == nullptr)
     throw InputError(fmt::format("{}: mesh '{}' cannot be read: {}", what, file, importer.GetErrorString()));
   Shape shape;

@@ -179,8 +179,34 @@ Robot read_robot_file(const std::string& path, const ChainSelection& selection, 
 }
 }  // namespace
 
+// Names are printed in reports and tables and written into URDF, MJCF and JSON: one holding a
+// control character (an ANSI escape, a newline) could rewrite the terminal or fake an "error:"
+// line, so it is refused here, once for every format (messages show it escaped).
+void check_names(const Robot& robot) {
+  const auto check = [&](const std::string& name, const std::string& what) {
+    bool control = false;
+    for (std::size_t k = 0; k < name.size() && !control; ++k) {
+      const auto byte = static_cast<unsigned char>(name[k]);
+      const auto next = k + 1 < name.size() ? static_cast<unsigned char>(name[k + 1]) : 0;
+      control = byte < 0x20 || byte == 0x7f || (byte == 0xC2 && next >= 0x80 && next <= 0x9F);  // C0, DEL, C1 (UTF-8)
+    }
+    if (control)
+      throw InputError(fmt::format("{}: {} '{}' holds a control character: names are printed and written into other "
+                                   "files, so they may hold printable text only",
+                                   robot.source, what, printable(name)));
+  };
+  check(robot.name, "the robot's name");
+  for (const Link& link : robot.links) {
+    check(link.name, "link name");
+    check(link.file_joint.name, "joint name");
+    for (const std::string& merged : link.file_joint.merged) check(merged, "link name");
+  }
+  for (const LockedJoint& locked : robot.locked) check(locked.name, "joint name");
+}
+
 Robot load_robot(const std::string& path, const ChainSelection& selection, const GeometryOptions& geometry) {
   Robot robot = read_robot_file(path, selection, geometry);
+  check_names(robot);
   note_degenerate_links(robot);
   return robot;
 }

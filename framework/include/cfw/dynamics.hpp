@@ -64,8 +64,12 @@ struct ReactionHistory {
 };
 ReactionHistory reaction_history(const Robot& robot, const Trajectory& trajectory);
 
+// The largest reaction force (N) or moment (N m) accepted: far above any machine, far enough below
+// the double range that sums of squares over 10^6 samples, and their products, stay finite.
+inline constexpr double kLargestReaction = 1e50;
+
 // The check of a loaded robot and trajectory together (analyze, run and bench call it once, after
-// loading): finite inputs can still give reactions whose squares overflow (gravity -1e300, a
+// loading): finite inputs can still give reactions above kLargestReaction (gravity -1e300, a
 // mass of 1e200 kg). Throws InputError naming the input to blame (gravity, a link's mass, the
 // trajectory's motion) and the first sample.
 void check_finite_reactions(const Robot& robot, const Trajectory& trajectory);
