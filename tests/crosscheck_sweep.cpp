@@ -1,6 +1,8 @@
 // The solver sweep (issue 11 section 4): every solver (ipopt and each NLopt algorithm) x every
 // objective x signed and non-negative point masses on the paper's problem (sevenpoint, eq. 28
-// at 51 samples, a time limit of 1 s per solve). A run may end any way but one: a status that exits 0
+// at 51 samples, a time limit of 1 s per solve), and once more every NLopt algorithm with loose
+// stopping tolerances (ftol_rel = xtol_rel = 1e-3) on the non-negative masses, where the solvers
+// stop early and claim convergence. A run may end any way but one: a status that exits 0
 // (is_success) for a point the certificate does not certify, or no better than its start.
 #include <cfw/certificate.hpp>
 #include <cfw/error.hpp>
@@ -31,10 +33,12 @@ TEST_CASE("sweep: no solver x objective x nonnegative run exits 0 uncertified") 
                                   {"nlopt", "ccsaq"},     {"nlopt", "cobyla"}, {"nlopt", "auglag"}};
   const char* objectives[] = {"rms", "torque", "harmonic", "max", "sum"};
   const auto started = std::chrono::steady_clock::now();
-  int runs = 0, certified = 0, refused = 0;
+  int runs = 0, certified = 0, refused = 0, overruled = 0;
+  for (const bool loose : {false, true})
   for (const bool nonnegative : {false, true})
     for (const char* objective : objectives)
       for (const SolverChoice& choice : solvers) {
+        if (loose && (!nonnegative || !choice.algorithm)) continue;
         OptimizationRequest request;
         request.robot = default_robot();
         request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), 51);
@@ -49,10 +53,14 @@ TEST_CASE("sweep: no solver x objective x nonnegative run exits 0 uncertified") 
         const bool epigraph = std::string(objective) == "max" || std::string(objective) == "sum";
         if (epigraph && choice.algorithm && std::string(choice.algorithm) == "cobyla") continue;
         if (choice.algorithm) request.solver_options.emplace_back("algorithm", choice.algorithm);
+        if (loose) {
+          request.solver_options.emplace_back("ftol_rel", "1e-3");
+          request.solver_options.emplace_back("xtol_rel", "1e-3");
+        }
         request.time_limit = 1;
-        const std::string run = fmt::format("{} {} nonnegative={}", objective,
+        const std::string run = fmt::format("{} {} nonnegative={}{}", objective,
                                             choice.algorithm ? fmt::format("nlopt {}", choice.algorithm) : "ipopt",
-                                            nonnegative);
+                                            nonnegative, loose ? " (loose stops)" : "");
         CAPTURE(run);
         ++runs;
         try {
@@ -68,12 +76,15 @@ TEST_CASE("sweep: no solver x objective x nonnegative run exits 0 uncertified") 
             CHECK(result.optimized_objective < result.start.objective);
           }
           certified += result.certificate.certified();
+          overruled += is_success(result.solver_status) && !is_success(s.status);
         } catch (const OptionError& refusal) {  // a solver that cannot take the problem: exit 2
           MESSAGE(run << ": refused: " << refusal.what());
           ++refused;
         }
       }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  MESSAGE(fmt::format("{} runs, {} certified, {} refused, {:.1f} s", runs, certified, refused, seconds));
+  MESSAGE(fmt::format("{} runs, {} certified, {} refused, {} solver claims overruled, {:.1f} s", runs, certified, refused,
+                      overruled, seconds));
   CHECK(certified > 0);  // the sweep reaches certified optima, not only refusals and limits
+  CHECK(overruled > 0);  // and solvers that claim convergence wrongly, which the kernel judged
 }
