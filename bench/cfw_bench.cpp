@@ -4,7 +4,7 @@
 //                          reaction pass against KDL, direct evaluation, solves, the whole CLI
 //   cfw_bench --scaling    also the scaling sweep: regressor build and evaluation against the
 //                          samples (10^2 .. 10^6) and the links (6 .. 60), memory (a few minutes)
-#include "support.hpp"  // tests/support.hpp: random_robot, the arms of the links sweep
+#include "random_arms.hpp"  // random_robot, random_states: the arms and states of the sweeps
 
 #include <cfw/optimization.hpp>
 #include <cfw/reactions.hpp>
@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #ifdef CFW_BENCH_KDL
-#include "../tests/kdl_chain.hpp"
+#include "kdl_chain.hpp"
 
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntarray.hpp>
@@ -132,7 +132,7 @@ double gram_bytes(const Regressor& regressor) {
 }
 
 #ifdef CFW_BENCH_KDL
-using test::kdl_chain;  // tests/kdl_chain.hpp: from the DH parameters, as crosscheck_kdl builds it
+using test::kdl_chain;  // bench/kdl_chain.hpp: from the DH parameters, as crosscheck_kdl builds it
 using test::kdl_vector;
 #endif
 
@@ -264,7 +264,7 @@ void scaling_samples(const PluginRegistry& registry, const Robot& robot) {
 
 void scaling_links(const PluginRegistry& registry) {
   const Index samples = 201;
-  fmt::print("\nscaling with the links: random arms (tests/support.hpp random_robot, every third joint prismatic), "
+  fmt::print("\nscaling with the links: random arms (bench/random_arms.hpp random_robot, every third joint prismatic), "
              "{} samples, sevenpoint + rms; medians\n", samples);
   fmt::print("{:>6} {:>10} {:>14} {:>14} {:>16} {:>14} {:>14}\n", "links", "variables", "regressor", "objective",
              "obj + grad", "Gram matrices", "objective");

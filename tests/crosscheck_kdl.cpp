@@ -24,7 +24,7 @@
 // zero position, velocity and acceleration, with zero mass and identity tips, at each joint
 // frame J_i. They do not change the motion; the effort of each is one component of the wrench
 // transmitted to everything beyond it, i.e. the reaction at J_i's origin in J_i's axes.
-#include "kdl_chain.hpp"
+#include "../bench/kdl_chain.hpp"
 #include "support.hpp"
 
 #include <cfw/dynamics.hpp>
@@ -67,7 +67,7 @@ Vector kdl_efforts(const Robot& robot, bool probes, const Vector& q, const Vecto
   return torques.data;
 }
 
-// The tests' random states (tests/support.hpp), one column per state.
+// The tests' random states (bench/random_arms.hpp), one column per state.
 struct States {
   Matrix q, qd, qdd;
   explicit States(const Trajectory& t) : q(t.q.transpose()), qd(t.qd.transpose()), qdd(t.qdd.transpose()) {}

@@ -1,6 +1,6 @@
 // A cfw robot as an Orocos KDL chain, built from each link's DH parameters (see the top of
-// tests/crosscheck_kdl.cpp for the conventions). Shared by crosscheck_kdl and cfw_bench; KDL is a test and
-// benchmark dependency only.
+// tests/crosscheck_kdl.cpp for the conventions). Shared by cfw_bench and crosscheck_kdl (it lives
+// here so that the bench needs nothing from tests/); KDL is a test and benchmark dependency only.
 #pragma once
 
 #include <cfw/robot.hpp>
