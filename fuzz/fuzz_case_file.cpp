@@ -1,9 +1,9 @@
-// cfw bench case files (apps/cfw/bench.cpp), checked as `cfw bench` does before solving: with the
-// sevenpoint, rms, ipopt and nlopt plugins of this build. Beside the input (input.yaml): robot.yaml
+// cfw bench case files (apps/cfw/bench/case_file.cpp), checked as `cfw bench` does before solving:
+// with the sevenpoint, rms, ipopt and nlopt plugins of this build. Beside the input (input.yaml): robot.yaml
 // (the planar 2R arm) and trajectory.yaml (cycloidal) for cases to refer to.
 #include "fuzz_support.hpp"
 
-#include "bench.hpp"
+#include "bench/bench.hpp"
 
 #include <cfw/io.hpp>
 #include <cfw/registry.hpp>

@@ -198,6 +198,13 @@ target_link_libraries(plugins_density PRIVATE cfw_test_main nlohmann_json::nlohm
 add_test(NAME plugins_density COMMAND plugins_density)
 add_dependencies(plugins_density cfw_cli cfw_model_density cfw_model_eightpoint cfw_objective_rms cfw_solver_ipopt)
 
+# The CLI's pieces in process, linked from cfw_cli_lib: exit codes, JSON writers, the command line,
+# cfw bench's plan, jobs and profiles.
+add_executable(cli_library cli_library.cpp)
+target_link_libraries(cli_library PRIVATE cfw_test_main cfw_cli_lib)
+add_test(NAME cli_library COMMAND cli_library)
+add_dependencies(cli_library cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+
 # The longest suites first, so that `ctest -j2` in a fresh build tree (no CTestCostData.txt yet:
 # CI) does not start one of them last on an otherwise idle core. The costs are their Release
 # seconds on the 2-core machine (commit 54f4395), plugins_density and cli_bad_inputs raised for

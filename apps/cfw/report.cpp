@@ -2,6 +2,7 @@
 
 #include <cfw/error.hpp>
 #include "outputs.hpp"
+#include "summary_json.hpp"
 
 #include <cfw/geometry.hpp>
 #include <cfw/plugin.hpp>
@@ -74,12 +75,6 @@ json certificate_json(const Certificate& c) {
           {"tolerance", kCertifiedGap},      {"stationarity", c.stationarity},
           {"complementarity", c.complementarity}, {"primal_infeasibility", c.primal_infeasibility},
           {"dual_residual", c.dual_residual}, {"active_constraints", c.active_constraints}};
-}
-
-json options_json(const OptionAssignments& options) {
-  json object = json::object();
-  for (const auto& [key, value] : options) object[key] = value;
-  return object;
 }
 
 // Which files ran: a plugin's name says little when another file may declare it.
@@ -214,6 +209,25 @@ json density_json(const DensityField& field) {
           {"largest_density", field.voxel_count() > 0 ? field.density.maxCoeff() : 0.0}};
 }
 
+// result.json's `solver`: the outcome of the solve (summary_json.hpp) with the solver's name,
+// description and options, what it claimed, its point and its history.
+json solver_json(const OptimizationRequest& request, const OptimizationResult& result) {
+  const SolverSummary& s = result.summary;
+  json history = json::array();
+  for (const auto& record : s.history)
+    history.push_back({{"iteration", record.iteration},
+                       {"objective", record.objective},
+                       {"constraint_violation", record.constraint_violation}});
+  json solver = solve_json(s);
+  solver.update({{"name", request.solver},
+                 {"description", printable(s.solver)},
+                 {"options", options_json(request.solver_options)},
+                 {"solver_status", to_string(result.solver_status)},
+                 {"x", to_json(s.x)},
+                 {"history", history}});
+  return solver;
+}
+
 }  // namespace
 
 std::string not_converged_text(const OptimizationRequest& request, const OptimizationResult& result) {
@@ -315,12 +329,6 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
                      {"principal_moments", to_json(Vector(link.realizability.principal_moments))}});
     if (link.density) links.back()["density"] = density_json(*link.density);
   }
-  json history = json::array();
-  for (const auto& record : result.summary.history)
-    history.push_back({{"iteration", record.iteration},
-                       {"objective", record.objective},
-                       {"constraint_violation", record.constraint_violation}});
-  const SolverSummary& s = result.summary;
   json document = {
       {"robot", robot_json(request.robot)},
       {"trajectory", trajectory_json(request.trajectory)},
@@ -332,25 +340,11 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
       {"start", start_json(result)},
       {"optimized",
        {{"objective", result.optimized_objective}, {"rms", rms_json(result.optimized_rms, mode)}, {"links", links}}},
-      {"solver",
-       {{"name", request.solver},
-        {"description", printable(s.solver)},
-        {"options", options_json(request.solver_options)},
-        {"status", to_string(s.status)},
-        {"solver_status", to_string(result.solver_status)},
-        {"backend_status", printable(s.backend_status)},
-        {"message", printable(s.message)},
-        {"iterations", s.iterations},
-        {"evaluations", s.evaluations.objective},
-        {"gradient_evaluations", s.evaluations.gradient},
-        {"hessian_evaluations", s.evaluations.hessian},
-        {"constraint_violation", s.constraint_violation},
-        {"x", to_json(s.x)},
-        {"history", history}}},
+      {"solver", solver_json(request, result)},
       {"certificate", certificate_json(result.certificate)},
       {"plugins", plugins_json(result.plugins)},
       // The only fields that differ between two runs of the same command (docs/commands.md, "Determinism").
-      {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
+      {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", result.summary.seconds}}},
   };
   return outputs::json_text(document);
 }

@@ -3,7 +3,12 @@
 // performance profiles over solve time and evaluations (drawn by plot.cpp). Jobs (case x solver)
 // run on a std::thread pool and, in an MPI build started by mpirun, round-robin over the ranks;
 // the results never depend on either (only the timings do).
+// The pieces, in apps/cfw/bench/: case_file.cpp and plan.cpp (the case file read into a plan of
+// jobs), jobs.cpp (running them), cluster.cpp (MPI), profiles.cpp (gaps and performance
+// profiles), results.cpp (table, JSON, CSV); this file's run() puts them together.
 #pragma once
+
+#include "plot_options.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -25,16 +30,15 @@ struct Settings {
   int jobs = 0;                             // 0: the hardware's cores (per rank: divided among the node's ranks)
   bool quiet = false;
   std::string output, csv;                  // JSON and CSV files
-  std::string plot_directory, plot_format = "both", plot_size = "1200x800";
+  cli::PlotOptions plot;                    // --plot DIR, --plot-format, --plot-size
   std::vector<std::string> plugin_path;
   bool allow_untrusted_plugins = false;  // --allow-untrusted-plugins
 };
 
 void add_options(CLI::App& command, Settings& settings);
 
-// Returns the exit code, or throws the errors that main() maps to exit codes (InputError 2,
-// PluginError 3, plot::PlotError 5, anything else 1). Under MPI only rank 0 throws; the other
-// ranks return the same code without printing.
+// Returns the exit code, or throws the errors that main() maps to exit codes (exit_codes.hpp).
+// Under MPI only rank 0 throws; the other ranks return the same code without printing.
 int run(const Settings& settings);
 
 // Reads and checks the case file as run() does before it solves anything (solvers, plugins and
