@@ -4,9 +4,11 @@
 #include "bench/jobs.hpp"
 #include "bench/plan.hpp"
 #include "bench/profiles.hpp"
+#include "bench/results.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "plot.hpp"
+#include "report.hpp"
 #include "summary_json.hpp"
 #include "support.hpp"
 
@@ -83,6 +85,50 @@ TEST_CASE("summary json: a solve's outcome and options, as result.json and cfw b
   CHECK(report::options_json({{"tol", "1e-9"}, {"algorithm", "mma"}}) ==
         nlohmann::json{{"tol", "1e-9"}, {"algorithm", "mma"}});
   CHECK(report::options_json({}).is_object());
+}
+
+namespace {
+
+// Every field of solve_json, with its value, in `document` (an object).
+void check_holds_solve(const nlohmann::json& document, const SolverSummary& summary) {
+  const nlohmann::json solve = report::solve_json(summary);
+  for (const auto& [key, value] : solve.items()) {
+    CAPTURE(key);
+    REQUIRE(document.contains(key));
+    CHECK(document.at(key) == value);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("summary json: result.json's solver and cfw bench's results say the same of a solve") {
+  const OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  const OptimizationResult result = optimize(PluginRegistry(), request);
+  REQUIRE(is_success(result.summary.status));
+  const nlohmann::json run = nlohmann::json::parse(report::run_json(request, result));
+  check_holds_solve(run.at("solver"), result.summary);
+  CHECK(run.at("solver").at("name") == "ipopt");
+  CHECK(run.at("solver").at("jacobian_evaluations") == result.summary.evaluations.jacobian);
+
+  bench::Plan plan;
+  plan.file = "cases.yaml";
+  plan.cases.resize(1);
+  plan.cases[0].name = "paper";
+  plan.cases[0].request = request;
+  plan.solvers = {{"ipopt", "ipopt", ""}};
+  plan.jobs = {{0, 0, {{"tol", "1e-9"}}}};
+  bench::JobResult job;
+  job.summary = result.summary;
+  job.summary.message = "bell\x07";  // a back-end's text, escaped in both documents
+  job.objective = result.optimized_objective;
+  job.seconds = job.setup_seconds = {0.1};
+  const std::vector<bench::JobResult> results = {job};
+  const nlohmann::json bench =
+      nlohmann::json::parse(bench::bench_json(plan, results, bench::analyse(plan, results), {}));
+  const nlohmann::json& row = bench.at("results").at(0);
+  check_holds_solve(row, job.summary);
+  CHECK(row.at("message") == "bell\\x07");
+  CHECK(row.at("options") == nlohmann::json{{"tol", "1e-9"}});
 }
 
 TEST_CASE("commands: the command line fills each command's arguments") {
