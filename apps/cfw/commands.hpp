@@ -1,5 +1,6 @@
-// cfw's commands (docs/commands.md): each one's options bound to a field of Arguments, and the
-// command the command line selected run. main.cpp parses and maps errors to exit codes.
+// cfw's commands (docs/commands.md): each one's options, bound to a field of Arguments, and a
+// function that runs the command the command line chose. main.cpp parses and maps errors to
+// exit codes.
 #pragma once
 
 #include "bench/bench.hpp"

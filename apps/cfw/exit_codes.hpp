@@ -1,5 +1,5 @@
-// The one mapping of errors to exit codes (README.md, "Exit codes"; docs/commands.md): cfw's main()
-// and cfw bench, whose ranks and jobs carry their failures as codes, both use it.
+// The one mapping of errors to exit codes (README.md, "Exit codes"): cfw's main() and cfw bench,
+// whose ranks and jobs carry their failures as codes, both use it.
 #pragma once
 
 #include <exception>
