@@ -111,9 +111,13 @@ void report_not_converged(const RunArguments& run, const OptimizationRequest& re
   const std::string what = result.summary.status == SolverStatus::time_limit
                                ? fmt::format("solver {} reached the time limit of {} s", run.solver, run.time_limit)
                                : report::not_converged_text(request, result);
-  std::fputs(fmt::format("error: {}; best point found (objective {:.10g}):\n  {}\nno output written\n", what,
-                         result.summary.objective,
-                         fmt::join(result.summary.x.data(), result.summary.x.data() + result.summary.x.size(), " "))
+  // A density model has thousands of variables: the first ones say enough on a terminal.
+  constexpr Index kShown = 60;
+  const Vector& x = result.summary.x;
+  const Index shown = std::min(x.size(), kShown);
+  const std::string more = x.size() > shown ? fmt::format(" ... ({} values in all)", x.size()) : "";
+  std::fputs(fmt::format("error: {}; best point found (objective {:.10g}):\n  {}{}\nno output written\n", what,
+                         result.summary.objective, fmt::join(x.data(), x.data() + shown, " "), more)
                  .c_str(),
              stderr);
 }
