@@ -28,7 +28,6 @@ namespace cfw {
 
 namespace {
 
-using Parameters10 = Eigen::Matrix<double, 10, 1>;
 namespace fs = std::filesystem;
 
 // ---- Inside test of a closed mesh: signed crossings of a vertical ray ----------------------------
@@ -453,13 +452,13 @@ namespace {
 constexpr double kFitTolerance = 1e-9;  // relative to mass * size^2: the grid fit and the ellipsoid margin
 
 // Pseudo-inertia [[Sigma, h], [h^T, m]] about L_i's origin from the ten parameters.
-Eigen::Matrix4d pseudo_inertia(const Parameters10& p) {
+Eigen::Matrix4d pseudo_inertia(const LinkParameters& p) {
   const Matrix3 inertia = inertia_about_origin(p);
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   J.topLeftCorner<3, 3>() = 0.5 * inertia.trace() * Matrix3::Identity() - inertia;
-  J.topRightCorner<3, 1>() = p.segment<3>(1);
-  J.bottomLeftCorner<1, 3>() = p.segment<3>(1).transpose();
-  J(3, 3) = p[0];
+  J.topRightCorner<3, 1>() = p.segment<3>(inertial::first_moment);
+  J.bottomLeftCorner<1, 3>() = p.segment<3>(inertial::first_moment).transpose();
+  J(3, 3) = p[inertial::mass];
   return J;
 }
 
@@ -512,9 +511,9 @@ std::string InertiaFit::describe() const {
   return "";
 }
 
-InertiaFit check_inertia_fit(const LinkGeometry& geometry, const Parameters10& parameters, std::size_t grid_points) {
+InertiaFit check_inertia_fit(const LinkGeometry& geometry, const LinkParameters& parameters, std::size_t grid_points) {
   InertiaFit fit;
-  const double mass = parameters[0];
+  const double mass = parameters[inertial::mass];
   if (geometry.empty() || !(mass > 0)) return fit;
   // Work about the geometry's centre in units of its half-diagonal: every entry of J is then O(mass).
   const Eigen::AlignedBox3d box = geometry.bounds();

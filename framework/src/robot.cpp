@@ -10,7 +10,6 @@
 
 namespace cfw {
 
-using Parameters10 = Eigen::Matrix<double, 10, 1>;
 
 namespace {
 // m (|c|^2 1 - c c^T): the parallel-axis term between the COM and the origin.
@@ -19,26 +18,27 @@ Matrix3 parallel_axis(double mass, const Vector3& com) {
 }
 }  // namespace
 
-Parameters10 link_parameters(double mass, const Vector3& com, const Matrix3& inertia_com) {
+LinkParameters link_parameters(double mass, const Vector3& com, const Matrix3& inertia_com) {
   const Matrix3 inertia = inertia_com + parallel_axis(mass, com);
-  Parameters10 p;
+  LinkParameters p;
   p << mass, mass * com, inertia(0, 0), inertia(1, 1), inertia(2, 2), inertia(0, 1), inertia(1, 2),
       inertia(0, 2);
   return p;
 }
 
-Matrix3 inertia_about_origin(const Eigen::Ref<const Parameters10>& p) {
+Matrix3 inertia_about_origin(const Eigen::Ref<const LinkParameters>& p) {
   Matrix3 inertia;
-  inertia << p[4], p[7], p[9],  //
-      p[7], p[5], p[8],         //
-      p[9], p[8], p[6];
+  using namespace inertial;
+  inertia << p[xx], p[xy], p[xz],  //
+      p[xy], p[yy], p[yz],         //
+      p[xz], p[yz], p[zz];
   return inertia;
 }
 
-MassProperties mass_properties(const Eigen::Ref<const Parameters10>& p) {
+MassProperties mass_properties(const Eigen::Ref<const LinkParameters>& p) {
   MassProperties props;
-  props.mass = p[0];
-  props.com = p[0] != 0 ? Vector3(p.segment<3>(1) / p[0]) : Vector3::Zero();
+  props.mass = p[inertial::mass];
+  props.com = props.mass != 0 ? Vector3(p.segment<3>(inertial::first_moment) / props.mass) : Vector3::Zero();
   props.inertia_com = inertia_about_origin(p) - parallel_axis(props.mass, props.com);
   return props;
 }
@@ -81,7 +81,7 @@ Robot Robot::with_inertial_parameters(const Vector& parameters) const {
   return copy;
 }
 
-Realizability check_realizability(const Eigen::Ref<const Parameters10>& p, double size) {
+Realizability check_realizability(const Eigen::Ref<const LinkParameters>& p, double size) {
   Realizability r;
   const MassProperties props = mass_properties(p);
   r.positive_mass = props.mass > 0;

@@ -17,8 +17,8 @@ Vector parameter_scales(const Vector& original) {
   Vector scale(original.size());
   for (Index link = 0; link < original.size() / kLinkParameters; ++link) {
     const auto phi = original.segment<kLinkParameters>(link * kLinkParameters);
-    const double mass = std::max(std::abs(phi[0]), 1e-12);
-    const double trace = std::abs(phi[4] + phi[5] + phi[6]);
+    const double mass = std::max(std::abs(phi[inertial::mass]), 1e-12);
+    const double trace = std::abs(phi.segment<3>(inertial::moments).sum());
     const double length = std::max(std::sqrt(trace / (2 * mass)), 1e-6);
     scale.segment<kLinkParameters>(link * kLinkParameters) << 1 / mass, Vector3::Constant(1 / (mass * length)),
         Eigen::Matrix<double, 6, 1>::Constant(1 / (mass * length * length));

@@ -25,7 +25,6 @@ namespace cfw {
 
 namespace {
 
-using Parameters10 = Eigen::Matrix<double, 10, 1>;
 
 // Where each <link> and <joint> starts, and which joints name each link as their child.
 struct XmlIndex {
@@ -167,7 +166,7 @@ Placement placement_of(const urdf::Pose& pose) {
 
 // Ten parameters of a URDF <inertial> about the origin of a frame in which the URDF link's own
 // frame sits at `link_frame`.
-Parameters10 inertial_parameters(const urdf::Inertial& inertial, const Placement& link_frame) {
+LinkParameters inertial_parameters(const urdf::Inertial& inertial, const Placement& link_frame) {
   const Placement com_frame = link_frame * placement_of(inertial.origin);
   Matrix3 inertia;
   inertia << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz, inertial.ixz,
@@ -514,15 +513,15 @@ JointType joint_type(const urdf::Joint& joint, const XmlIndex& xml) {
 }
 
 // The mass of a body: every link's <inertial> in the body's frame, each one checked on its own.
-Parameters10 body_parameters(const RigidBody& body, const XmlIndex& xml, std::vector<std::string>& merged) {
-  Parameters10 parameters = Parameters10::Zero();
+LinkParameters body_parameters(const RigidBody& body, const XmlIndex& xml, std::vector<std::string>& merged) {
+  LinkParameters parameters = LinkParameters::Zero();
   for (const auto& [part, frame] : body.links) {
     if (part != body.links.front().first) merged.push_back(part->name);
     if (!part->inertial) continue;
     if (!(part->inertial->mass >= 0))
       xml.fail_link(part->name, fmt::format("link '{}': mass must be non-negative, got {}", part->name, part->inertial->mass));
     if (part->inertial->mass == 0) continue;
-    const Parameters10 own = inertial_parameters(*part->inertial, frame);
+    const LinkParameters own = inertial_parameters(*part->inertial, frame);
     if (body.links.size() > 1)
       if (const Realizability check = check_realizability(own); !check.realizable())
         xml.fail_link(part->name, fmt::format("link '{}' (merged into '{}') is {}", part->name,
@@ -607,12 +606,12 @@ Robot build_chain(const urdf::ModelInterface& model, const XmlIndex& xml, const 
     body = RigidBody{};
     collect_rigid_body(model, plan, *model.getLink(joint->child_link_name), Placement{}, body);
     moved.push_back(body.links.front().first);
-    const Parameters10 parameters = body_parameters(body, xml, link.file_joint.merged);
+    const LinkParameters parameters = body_parameters(body, xml, link.file_joint.merged);
     for (const auto& [part, frame] : body.links)  // the links fixed to it bring their geometry along
       append_urdf_geometry(*part, frame, geometry, mesh_directory, xml.where_link(part->name), link.geometry,
                            robot.warnings);
     const std::string merged_note = link.file_joint.merged.empty() ? "" : fmt::format(" (with the links fixed to it: {})", fmt::join(link.file_joint.merged, ", "));
-    if (!(parameters[0] > 0)) {
+    if (!(parameters[inertial::mass] > 0)) {
       if (massless.empty()) first_massless_note = merged_note;
       massless.push_back(link.name);
     } else {

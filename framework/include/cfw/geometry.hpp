@@ -95,7 +95,7 @@ struct InertiaFit {
 };
 // `parameters`: the link's ten inertial parameters about L_i's origin (cfw::link_parameters).
 // The grid has about `grid_points` cells in the geometry's bounding box.
-InertiaFit check_inertia_fit(const LinkGeometry& geometry, const Eigen::Matrix<double, 10, 1>& parameters,
+InertiaFit check_inertia_fit(const LinkGeometry& geometry, const LinkParameters& parameters,
                              std::size_t grid_points = 4000);
 
 }  // namespace cfw

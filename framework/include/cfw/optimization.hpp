@@ -45,7 +45,7 @@ std::string to_string(Evaluation evaluation);
 Evaluation parse_evaluation(const std::string& text, const std::string& where);
 
 struct LinkDesign {
-  Eigen::Matrix<double, 10, 1> parameters;
+  LinkParameters parameters;
   MassProperties properties;
   std::vector<PointMass> point_masses;
   std::optional<DensityField> density;  // density models only

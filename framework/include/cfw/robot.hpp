@@ -96,15 +96,15 @@ struct Robot {
 };
 
 // Ten inertial parameters about L_i's origin from mass, COM and inertia about the COM, and back.
-Eigen::Matrix<double, 10, 1> link_parameters(double mass, const Vector3& com, const Matrix3& inertia_com);
+LinkParameters link_parameters(double mass, const Vector3& com, const Matrix3& inertia_com);
 struct MassProperties {
   double mass = 0;
   Vector3 com = Vector3::Zero();
   Matrix3 inertia_com = Matrix3::Zero();
 };
-MassProperties mass_properties(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
+MassProperties mass_properties(const Eigen::Ref<const LinkParameters>& parameters);
 // Inertia tensor about L_i's origin from the parameter vector.
-Matrix3 inertia_about_origin(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters);
+Matrix3 inertia_about_origin(const Eigen::Ref<const LinkParameters>& parameters);
 
 // Physical realizability of one link's inertial parameters (NOTES.md 5). Round-off is allowed on
 // the link's own scale, kRealizabilityTolerance x mass x size^2 (kg m^2), with size the larger of
@@ -128,7 +128,7 @@ struct Realizability {
   std::string describe() const;  // one line in plain words
 };
 // `size` (m): the link's extent from L_i's origin when its geometry is known, else 0.
-Realizability check_realizability(const Eigen::Ref<const Eigen::Matrix<double, 10, 1>>& parameters, double size = 0);
+Realizability check_realizability(const Eigen::Ref<const LinkParameters>& parameters, double size = 0);
 // The size check_realizability uses for a link: its geometry's farthest point from L_i's origin (0: none).
 double realizability_size(const Link& link);
 

@@ -20,6 +20,14 @@ using SparseRowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 // (O_{i+1} in standard DH) and in its axes: mass, first moment m*c (3), inertia tensor entries
 // Ixx Iyy Izz Ixy Iyz Ixz (off-diagonals are tensor entries, i.e. -sum m*x*y).
 inline constexpr Index kLinkParameters = 10;
+using LinkParameters = Eigen::Matrix<double, kLinkParameters, 1>;
+// The entries of LinkParameters by name (p[inertial::xx]). Pinocchio orders the inertia entries
+// as the lower triangle by rows (Ixx Ixy Iyy Ixz Iyz Izz); cfw puts the diagonal first.
+namespace inertial {
+enum : Index { mass = 0, mcx, mcy, mcz, xx, yy, zz, xy, yz, xz };
+inline constexpr Index first_moment = mcx;  // segment<3>(first_moment): m c
+inline constexpr Index moments = xx;        // segment<3>(moments): Ixx Iyy Izz
+}  // namespace inertial
 
 // Rows of a reaction wrench, in the joint's frame J_i (so row 2 / row 5 lie on the joint axis).
 enum WrenchRow : Index { force_x = 0, force_y, force_z, moment_x, moment_y, moment_z };

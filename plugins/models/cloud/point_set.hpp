@@ -23,7 +23,7 @@
 
 namespace cfw::point_set {
 
-using LinkParameters = Eigen::Matrix<double, 10, 1>;
+using cfw::LinkParameters;
 
 // The ten inertial parameters of a unit point mass at d, about L_i's origin (order of types.hpp:
 // mass, first moment, inertia tensor entries Ixx Iyy Izz Ixy Iyz Ixz).

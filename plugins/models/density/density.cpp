@@ -34,7 +34,7 @@ using cfw::Vector3;
 // The ten parameters of a solid cube of edge h and unit mass centred at c, about L_i's origin.
 cfw::point_set::LinkParameters unit_voxel_parameters(const Vector3& centre, double h) {
   cfw::point_set::LinkParameters p = cfw::point_set::unit_point_parameters(centre);
-  p.segment<3>(4).array() += h * h / 6;  // the cube's own moments about its centre: m h^2 / 6
+  p.segment<3>(cfw::inertial::moments).array() += h * h / 6;  // the cube's own moments about its centre: m h^2 / 6
   return p;
 }
 

@@ -24,14 +24,6 @@ constexpr Index kPoints = 7;
 constexpr std::array<std::array<int, 3>, kPoints> kVertexSigns{{
     {+1, +1, +1}, {+1, +1, -1}, {-1, +1, -1}, {-1, +1, +1}, {-1, -1, +1}, {+1, -1, +1}, {+1, -1, -1}}};
 
-// The ten inertial parameters of a unit point mass at d (about the origin, tensor entries).
-Eigen::Matrix<double, 10, 1> unit_point_parameters(const Vector3& d) {
-  Eigen::Matrix<double, 10, 1> p;
-  p << 1, d, d.y() * d.y() + d.z() * d.z(), d.z() * d.z() + d.x() * d.x(), d.x() * d.x() + d.y() * d.y(),
-      -d.x() * d.y(), -d.y() * d.z(), -d.x() * d.z();
-  return p;
-}
-
 class SevenPointModel final : public cfw::Model {
  public:
   explicit SevenPointModel(const cfw::Options& options)
@@ -71,7 +63,7 @@ class SevenPointModel final : public cfw::Model {
       for (Index j = 0; j < kPoints; ++j) {
         const auto& s = kVertexSigns[j];
         positions_[i][j] = Vector3(s[0] * half.x(), s[1] * half.y(), s[2] * half.z());
-        block.col(j) = unit_point_parameters(positions_[i][j]);
+        block.col(j) = cfw::point_set::unit_point_parameters(positions_[i][j]);
         p.variable_names.push_back(fmt::format("{}.m{}", link.name, j + 1));
       }
       // Conditions (1)-(10); (8)-(10) hold by the choice of h, so the solution is exact.
