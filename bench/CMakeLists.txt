@@ -3,7 +3,7 @@ target_link_libraries(cfw_bench PRIVATE cfw::framework fmt::fmt nlohmann_json::n
 # tests/support.hpp gives the random arms of the links sweep (it needs CFW_SOURCE_DIR and CFW_CLI).
 target_include_directories(cfw_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(cfw_bench PRIVATE CFW_CLI="$<TARGET_FILE:cfw_cli>" CFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(cfw_bench cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
+add_dependencies(cfw_bench cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 # Orocos KDL, for the reaction pass against ChainIdSolver_RNE: a bench and test dependency only
 # (libcfw never links it); without it cfw_bench times cfw alone.
 find_package(orocos_kdl QUIET)

@@ -83,7 +83,7 @@ Prepared prepare(const PluginRegistry& registry, const Robot& robot, const Traje
   p.regressor = std::make_unique<Regressor>(robot, p.trajectory);
   p.parametrisation = registry.create_model("sevenpoint", {})->parametrise(robot);
   p.objective = registry.create_objective("rms", {});
-  p.objective->prepare(ReactionModel(*p.regressor, p.parametrisation));
+  p.objective = test::composed(p.objective, *p.regressor, p.parametrisation);
   return p;
 }
 Prepared prepare(const PluginRegistry& registry, const Robot& robot, Index samples) {
@@ -251,7 +251,7 @@ void scaling_samples(const PluginRegistry& registry, const Robot& robot) {
     const double regressor_heap = heap_bytes() - regressor_before;  // its Gram matrices and its trajectory copy
     const double grams = gram_bytes(*regressor);
     std::shared_ptr<Objective> objective = registry.create_objective("rms", {});
-    objective->prepare(ReactionModel(*regressor, parametrisation));
+    objective = test::composed(objective, *regressor, parametrisation);
     // What the prepared objective keeps once the regressor and the trajectory are gone.
     regressor.reset();
     trajectory = {};
@@ -299,8 +299,7 @@ void scaling_links(const PluginRegistry& registry) {
     const double prepare_time = median_seconds(n <= 24 ? 5 : 1, 1, [&] {
       objective.reset();
       const double before = heap_bytes();
-      objective = registry.create_objective("rms", {});
-      objective->prepare(ReactionModel(regressor, parametrisation));
+      objective = test::composed(registry.create_objective("rms", {}), regressor, parametrisation);
       held = heap_bytes() - before;
     });
     const int inner = static_cast<int>(std::max<Index>(20, 200000 / (n * n * n / 6 + 1)));
@@ -320,17 +319,87 @@ void scaling_links(const PluginRegistry& registry) {
              fitted_exponent(from12(links), from12(evaluations)));
 }
 
+// --- the 10^5-variable case (--large) ------------------------------------------------------------
+
+// A cloud of `per_link` non-negative point masses per link on the PUMA (a 26^3 grid over the box
+// of the link's puma560_grid.yaml points, cut to `per_link`), the paper's trajectory and rms:
+// bounded variables, so nothing is reduced and Ipopt takes the lifted form.
+void large_model(const PluginRegistry& registry, Index per_link) {
+  const Robot robot = default_robot();
+  const Trajectory trajectory = default_trajectory(6);
+  const std::string grid = test::source_path("plugins/models/cloud/puma560_grid.yaml");
+  const auto grid_model = registry.create_model("cloud", {{"points", grid}});
+  const Parametrisation grid_p = grid_model->parametrise(robot);
+  std::string text = "links:\n";
+  for (Index link = 0; link < robot.joint_count(); ++link) {
+    Vector3 low = Vector3::Constant(1e300), high = Vector3::Constant(-1e300);
+    for (const PointMass& m : grid_model->point_masses(grid_p.start, link)) {
+      low = low.cwiseMin(m.position);
+      high = high.cwiseMax(m.position);
+    }
+    text += "  - points: [";
+    for (Index k = 0; k < per_link; ++k) {
+      const Vector3 t(static_cast<double>(k % 26) / 25, static_cast<double>(k / 26 % 26) / 25, static_cast<double>(k / 676) / 25);
+      const Vector3 p = low + t.cwiseProduct(high - low);
+      text += fmt::format("{}[{:.6f}, {:.6f}, {:.6f}]", k ? ", " : "", p.x(), p.y(), p.z());
+    }
+    text += "]\n";
+  }
+  const auto dir = test::fresh_directory("bench_large");
+  test::write_file(dir / "points.yaml", text);
+  const OptionAssignments model{{"points", (dir / "points.yaml").string()}, {"nonnegative", "true"}};
+
+  fmt::print("\n10^5 variables: cloud of {} non-negative points per link ({} variables), rms, ipopt (lifted)\n",
+             per_link, per_link * robot.joint_count());
+  // Objective + gradient over the model's variables, composed as optimize() does.
+  {
+    const auto model_plugin = registry.create_model("cloud", model);
+    const Parametrisation p = model_plugin->parametrise(robot);
+    const Regressor regressor(robot, trajectory);
+    const auto objective = test::composed(registry.create_objective("rms", {}), regressor, p);
+    const auto& composed = dynamic_cast<const ComposedObjective&>(*objective);
+    const Vector v = composed.lift(p.start);
+    const double lifted = median_seconds(11, 2000, [&] {
+      sink = sink + composed.inner().value(v);
+      sink = sink + composed.lifted_gradient(v)[0];
+    });
+    fmt::print("{:<48} {:>10.3f} us\n", "objective + gradient over phi (what ipopt calls)", 1e6 * lifted);
+    fmt::print("{:<48} {:>10.3f} us\n", "objective + gradient over x (composed, O(nnz))",
+               1e6 * evaluation_seconds(*objective, p.start, 11, 20));
+    fmt::print("{:<48} {:>10}\n", "map non-zeros", p.map.nonZeros());
+  }
+  const auto started = std::chrono::steady_clock::now();
+  const OptimizationRequest request{robot, trajectory, "cloud", "rms", "ipopt", model, {}, {}};
+  const OptimizationResult r = optimize(registry, request);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  fmt::print("{:<48} {:>10.3f} s\n", "prepare (regressor, model, objective, start)", r.setup_seconds);
+  fmt::print("{:<48} {:>10.3f} s  ({} iterations, {})\n", "ipopt solve", r.summary.seconds, r.summary.iterations,
+             to_string(r.summary.status));
+  fmt::print("{:<48} {:>10.3f} s\n", "optimize() in all", total);
+  fmt::print("{:<48} {:>10.6f}  ({})\n", "objective", r.optimized_objective, r.certificate.describe());
+  fmt::print("{:<48} {:>10.1e}\n", "certificate gap", r.certificate.gap);
+  fmt::print("{:<48} {:>10}\n", "peak RSS of the process", megabytes(peak_rss_bytes()));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool scaling = false;
+  Index large = 0;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--scaling") == 0) {
       scaling = true;
+    } else if (std::strcmp(argv[i], "--large") == 0) {
+      large = 16700;
     } else {
-      fmt::print(stderr, "usage: cfw_bench [--scaling]\n");
+      fmt::print(stderr, "usage: cfw_bench [--scaling | --large]\n");
       return 2;
     }
+  }
+  if (large > 0) {
+    large_model(PluginRegistry(), large);  // alone: its peak RSS is its own
+    return 0;
   }
   const PluginRegistry registry;
   const Robot robot = default_robot();

@@ -18,6 +18,7 @@ add_library(cfw SHARED
   src/dynamics.cpp
   src/regressor.cpp
   src/reactions.cpp
+  src/composed_objective.cpp
   src/memory.cpp
   src/interfaces.cpp
   src/boundary.cpp

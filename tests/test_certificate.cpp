@@ -85,7 +85,7 @@ class DistanceSum final : public Objective {
 
 Parametrisation box(const Vector& lower, const Vector& upper) {
   Parametrisation p;
-  p.map = Matrix::Zero(kLinkParameters, lower.size());
+  p.map = SparseMatrix(kLinkParameters, lower.size());
   p.offset = Vector::Zero(kLinkParameters);
   p.lower = lower;
   p.upper = upper;
@@ -218,15 +218,14 @@ TEST_CASE("certificate: auxiliary_start is the smallest feasible auxiliary point
   const Robot robot = default_robot();
   const Regressor regressor(robot, coarse_trajectory());
   const Parametrisation p = PluginRegistry().create_model("sevenpoint", {{"nonnegative", "true"}})->parametrise(robot);
-  const ReactionModel reactions(regressor, p);
   const std::vector<std::pair<std::string, OptionAssignments>> objectives{
       {"max", {}}, {"harmonic", {}}, {"sum", {{"terms", "rms:1,max:0.1,harmonic:0.1"}}}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0, 2);
   for (const auto& [name, options] : objectives) {
-    const auto objective = PluginRegistry().create_objective(name, options);
+    auto objective = PluginRegistry().create_objective(name, options);
     objective->use_factory(Factory());
-    objective->prepare(reactions);
+    objective = test::composed(objective, regressor, p);
     const Problem problem(p, *objective);  // for the constraints' bounds
     REQUIRE(objective->auxiliary_count() > 0);
     for (int trial = 0; trial < 3; ++trial) {

@@ -81,7 +81,7 @@ class OffStartModel final : public Model {
   Parametrisation parametrise(const Robot& robot) override {
     const Index rows = robot.joint_count() * kLinkParameters;
     Parametrisation p;
-    p.map = Matrix::Identity(rows, rows);
+    p.map = Matrix::Identity(rows, rows).sparseView();
     p.offset = Vector::Zero(rows);
     p.lower = Vector::Constant(rows, -1e4);
     p.upper = Vector::Constant(rows, 1e4);
@@ -324,7 +324,7 @@ TEST_CASE("conformance: model start points, history-dependent objectives, sparse
   Parametrisation p;
   REQUIRE(conformance::check_model("model sevenpoint", *model, robot, &p).passed());
   const Regressor regressor(robot, default_trajectory(6));
-  const ReactionModel reactions(regressor, p);
+  const ReactionModel reactions(regressor);
   ForgetfulObjective forgetful;
   report = conformance::check_objective("objective forgetful", forgetful, reactions, p);
   INFO(report.text());
@@ -338,8 +338,7 @@ TEST_CASE("conformance: model start points, history-dependent objectives, sparse
                  "entries)"));
 
   // Derivatives alone, at given points, with the measured error reported.
-  const auto rms = registry.create_objective("rms", {});
-  rms->prepare(reactions);
+  const auto rms = test::composed(registry.create_objective("rms", {}), regressor, p);
   report = conformance::check_derivatives("objective rms", *rms, {p.start, 1.1 * p.start});
   INFO(report.text());
   CHECK(report.passed());
@@ -389,7 +388,7 @@ TEST_CASE("conformance: certificate terms, auxiliary starts and working sets are
   Parametrisation p;
   REQUIRE(conformance::check_model("model sevenpoint", *model, robot, &p).passed());
   const Regressor regressor(robot, cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14, 10}), 11));
-  const ReactionModel reactions(regressor, p);
+  const ReactionModel reactions(regressor);
   LooseEpigraph tight(0), loose(0.5);
   CHECK(conformance::check_objective("objective tight", tight, reactions, p).find("auxiliary start").empty());
   const conformance::Report report = conformance::check_objective("objective loose", loose, reactions, p);

@@ -35,7 +35,7 @@ Paths make(const Robot& robot, const Trajectory& trajectory, const OptionAssignm
   p.parametrisation = registry.create_model("sevenpoint", {})->parametrise(robot);
   p.regressor = std::make_unique<Regressor>(robot, trajectory);
   p.regressor_objective = registry.create_objective("rms", objective_options);
-  p.regressor_objective->prepare(ReactionModel(*p.regressor, p.parametrisation));
+  p.regressor_objective = test::composed(p.regressor_objective, *p.regressor, p.parametrisation);
   p.direct = direct_objective(registry, p.request, p.parametrisation);
   return p;
 }

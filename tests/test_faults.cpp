@@ -203,7 +203,7 @@ class SlowRosenbrock final : public Objective {
 
 Parametrisation box(const Vector& lower, const Vector& upper, const Vector& start) {
   Parametrisation p;
-  p.map = Matrix::Identity(2, 2);
+  p.map = Matrix::Identity(2, 2).sparseView();
   p.offset = Vector::Zero(2);
   p.lower = lower;
   p.upper = upper;

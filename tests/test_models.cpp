@@ -190,9 +190,9 @@ TEST_CASE("eightpoint: sevenpoint's box with the eighth vertex, whose mass is re
     CHECK(eight.linear.count() == robot.joint_count());
     for (Index i = 0; i < robot.joint_count(); ++i) {
       INFO(robot.name << " link " << i + 1);
-      const auto block = eight.map.block(i * 10, i * 8, 10, 8);
+      const Matrix block = Matrix(eight.map).block(i * 10, i * 8, 10, 8);
       // Masses 1-7 sit where sevenpoint's do; mass 8 at the vertex (-,-,-).
-      CHECK((block.leftCols(7) - seven.map.block(i * 10, i * 7, 10, 7)).norm() <= 1e-14 * block.norm());
+      CHECK((block.leftCols(7) - Matrix(seven.map).block(i * 10, i * 7, 10, 7)).norm() <= 1e-14 * block.norm());
       const auto points = eight_model->point_masses(eight.start, i);
       CHECK((points[7].position + points[0].position).norm() < 1e-15);
       CHECK(Eigen::FullPivLU<Matrix>(block).rank() == 7);
@@ -237,7 +237,7 @@ TEST_CASE("fourpoint: equal masses m/4 on a tetrahedron along the principal axes
       const Eigen::SelfAdjointEigenSolver<Matrix3> eigen(link.inertia_com);
       const Vector3 edge = (points[0].position + points[1].position - points[2].position - points[3].position) / 4;
       CHECK(std::abs(std::abs(edge.normalized().dot(eigen.eigenvectors().col(0))) - 1) < 1e-9);
-      CHECK(Eigen::FullPivLU<Matrix>(p.map.block(i * 10, i * 4, 10, 4)).rank() == 4);
+      CHECK(Eigen::FullPivLU<Matrix>(Matrix(p.map).block(i * 10, i * 4, 10, 4)).rank() == 4);
       CHECK(p.upper[4 * i] == 3 * link.mass);
       CHECK(p.linear.lower[i] == link.mass);
       CHECK(p.linear.upper[i] == 3 * link.mass);
@@ -301,7 +301,7 @@ TEST_CASE("cloud: redundant points share the mass equally, and a cloud of sevenp
   // Seven vertices: sevenpoint's unique solution.
   const Parametrisation cloud7 = make_model("cloud", {{"points", write_points("vertices7", vertices7)}})->parametrise(robot);
   CHECK((cloud7.start - seven_p.start).norm() < 1e-10 * seven_p.start.norm());
-  CHECK((cloud7.map - seven_p.map).norm() < 1e-14 * seven_p.map.norm());
+  CHECK((Matrix(cloud7.map) - Matrix(seven_p.map)).norm() < 1e-14 * seven_p.map.norm());
 }
 
 TEST_CASE("cloud: points that cannot represent a link are refused, naming the link, rank and residual") {
@@ -384,9 +384,9 @@ TEST_CASE("counterweight: added masses in [0, budget], the budget as linear cons
   CHECK(p.linear.upper == Vector((Vector(2) << 2, 3).finished()));
   CHECK(p.linear.names[0] == "link2 added mass budget");
   // Each column is a unit point mass at its mount, on its own link's rows.
-  CHECK((p.map.col(0).segment<10>(10) - point_parameters(1, Vector3(-0.632, 0, -0.149))).norm() < 1e-15);
-  CHECK(p.map.col(0).segment<10>(0).isZero(0));
-  CHECK((p.map.col(4).segment<10>(20) - point_parameters(1, Vector3(-0.02, 0, -0.25))).norm() < 1e-15);
+  CHECK((Matrix(p.map).col(0).segment<10>(10) - point_parameters(1, Vector3(-0.632, 0, -0.149))).norm() < 1e-15);
+  CHECK(Matrix(p.map).col(0).segment<10>(0).isZero(0));
+  CHECK((Matrix(p.map).col(4).segment<10>(20) - point_parameters(1, Vector3(-0.02, 0, -0.25))).norm() < 1e-15);
   // One value for every link.
   const Parametrisation one = make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "2.5"}})->parametrise(robot);
   CHECK((one.upper.array() == 2.5).all());
@@ -517,29 +517,75 @@ TEST_CASE("counterweight: ipopt and slsqp agree; the budget binds at 5 kg, not a
   CHECK(slsqp_z.summary.x.cwiseAbs().maxCoeff() < 1e-6);
 }
 
-TEST_CASE("cloud: 2000 points per link is refused with the memory its objective would need, before building it") {
-  // 12000 variables: rms would hold 12 Gram matrices of 12001^2 doubles (13 GiB); this was
-  // std::bad_alloc, reported as the plugin's fault (exit 3).
-  const auto dir = test::fresh_directory("models_cloud_memory");
+// A cloud file of `count` points per link on a grid of 13 x 13 x ... (rank 10 for count >= 27).
+std::filesystem::path cloud_file(const std::string& name, int count) {
+  const auto dir = test::fresh_directory("models_" + name);
   std::string text = "links:\n";
   for (int link = 0; link < 6; ++link) {
     text += "  - points: [";
-    for (int k = 0; k < 2000; ++k)
+    for (int k = 0; k < count; ++k)
       text += fmt::format("{}[{}, {}, {}]", k ? ", " : "", 0.01 * (k % 13) - 0.06, 0.01 * (k / 13 % 13) - 0.06,
                           0.01 * (k / 169) - 0.06);
     text += "]\n";
   }
   test::write_file(dir / "points.yaml", text);
-  const auto start = std::chrono::steady_clock::now();
-  const test::CommandResult r = test::run_cli("run --model cloud --model-opt points=" + (dir / "points.yaml").string() +
-                                              " --objective rms --solver ipopt --output " + (dir / "out.json").string());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  INFO(r.output);
-  CHECK(r.exit_code == 2);
-  CHECK(r.output.find("the objective's Gram matrices of 12001 x 12001 (12 of them, one per joint and force or moment, "
-                      "for 12000 design variables) would need about 12.9 GiB of memory, more than the limit of") !=
-        std::string::npos);
-  CHECK(seconds < 30);  // refused before any Gram matrix is built (measured: about 1 s)
-  CHECK_FALSE(std::filesystem::exists(dir / "out.json"));
-  std::filesystem::remove_all(dir);
+  return dir / "points.yaml";
 }
+
+TEST_CASE("cloud: 2000 points per link runs (objectives work on the inertial parameters) and reaches the grid's optimum") {
+  // 12000 variables: before, rms held 12 Gram matrices of 12001^2 doubles (13 GiB) and was
+  // refused; now its Grams are 61^2. With signed masses both clouds reach every link's ten
+  // parameters, so the optimum over the mass limits is the same.
+  const auto big = cloud_file("cloud_2000", 2000);
+  const auto start = std::chrono::steady_clock::now();
+  const OptimizationResult r = solve("cloud", {{"points", big.string()}}, "ipopt");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const OptimizationResult grid = solve("cloud", {{"points", test::source_path("plugins/models/cloud/puma560_grid.yaml")}}, "ipopt");
+  INFO(r.summary.brief() << "; " << r.certificate.describe() << "; grid " << grid.summary.brief());
+  CHECK(r.variable_count == 12000);
+  CHECK(r.summary.status == SolverStatus::converged);
+  CHECK(r.certificate.certified());
+  CHECK(r.optimized_objective == doctest::Approx(grid.optimized_objective).epsilon(1e-7));
+  CHECK(direct_z(r.optimized_rms) == doctest::Approx(r.optimized_objective).epsilon(1e-9));
+  CHECK(seconds < 60);  // measured: a few seconds, most of it building the composed map
+  std::filesystem::remove_all(big.parent_path());
+}
+
+TEST_CASE("cloud: 2040 non-negative points are certified over the inertial parameters (kLargeCertificate)") {
+  const auto file = cloud_file("cloud_large", 340);  // bounded: not reduced, above kLargeCertificate
+  OptimizationRequest request = test::paper_request("cloud", "rms", "ipopt");
+  request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
+  const OptimizationResult lifted = optimize(PluginRegistry(), request);  // auto: lifted
+  request.solver_options = {{"formulation", "variables"}};
+  const OptimizationResult dense = optimize(PluginRegistry(), request);
+  INFO(lifted.summary.brief() << "; " << lifted.certificate.describe() << "; variables: " << dense.summary.brief());
+  REQUIRE(lifted.variable_count == 2040);
+  CHECK(lifted.summary.status == SolverStatus::converged);
+  CHECK(lifted.certificate.certified());
+  CHECK(lifted.certificate.lower_bound <= lifted.optimized_objective * (1 + 1e-12));
+  CHECK(lifted.optimized_objective == doctest::Approx(dense.optimized_objective).epsilon(1e-7));
+  std::filesystem::remove_all(file.parent_path());
+}
+
+TEST_CASE("cloud: Ipopt's lifted formulation (phi as variables) reaches the same certified optimum as the direct one") {
+  // 27 non-negative points per link: 162 bounded variables, more than phi's 60, so auto is lifted.
+  const OptionAssignments model{{"points", test::source_path("plugins/models/cloud/puma560_grid.yaml")},
+                                {"nonnegative", "true"}};
+  for (const char* objective : {"rms", "max"}) {
+    OptimizationRequest request = test::paper_request("cloud", objective, "ipopt");
+    request.model_options = model;
+    request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
+    request.solver_options = {{"formulation", "lifted"}};
+    const OptimizationResult lifted = optimize(PluginRegistry(), request);
+    request.solver_options = {{"formulation", "variables"}};
+    const OptimizationResult direct = optimize(PluginRegistry(), request);
+    INFO(objective << ": lifted " << lifted.summary.brief() << " " << lifted.certificate.describe() << "; variables "
+                   << direct.summary.brief());
+    CHECK(lifted.summary.status == SolverStatus::converged);
+    CHECK(direct.summary.status == SolverStatus::converged);
+    CHECK(lifted.optimized_objective == doctest::Approx(direct.optimized_objective).epsilon(1e-7));
+    CHECK(lifted.summary.constraint_violation < 1e-6);
+  }
+}
+

@@ -31,7 +31,7 @@ Setup make(const Robot& robot, const OptionAssignments& objective_options, Index
   s.objective = registry.create_objective("rms", objective_options);
   s.regressor = std::make_unique<Regressor>(robot, s.trajectory);
   s.parametrisation = s.model->parametrise(robot);
-  s.objective->prepare(ReactionModel(*s.regressor, s.parametrisation));
+  s.objective = test::composed(s.objective, *s.regressor, s.parametrisation);
   return s;
 }
 
@@ -88,7 +88,7 @@ TEST_CASE("rms: the start point gives the original robot's z") {
   Setup s = make(default_robot(), {}, 1001);
   s.trajectory = default_trajectory(6);
   s.regressor = std::make_unique<Regressor>(s.robot, s.trajectory);
-  s.objective->prepare(ReactionModel(*s.regressor, s.parametrisation));
+  s.objective = test::composed(s.objective, *s.regressor, s.parametrisation);
   const RmsTable rms = rms_table(reaction_history(s.robot, s.trajectory));
   CHECK(s.objective->value(s.parametrisation.start) == doctest::Approx(0.5 * (rms.force.sum() + rms.moment.sum())).epsilon(1e-12));
 }
@@ -99,7 +99,7 @@ TEST_CASE("rms: weight lists must fit the robot") {
   const auto objective = registry.create_objective("rms", {{"force_weight", "1,2"}});
   const Regressor regressor(robot, default_trajectory(6));
   const Parametrisation p = registry.create_model("sevenpoint", {})->parametrise(robot);
-  CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor, p)),
+  CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor)),
                        "objective rms: force_weight has 2 values; give one, or one per joint (6)", OptionError);
   CHECK_THROWS_WITH_AS(registry.create_objective("rms", {{"moment_weight", "-1"}}),
                        "objective rms: option moment_weight=-1 is invalid: out of range: expected a value in [0, 1e+06]",
@@ -109,8 +109,8 @@ TEST_CASE("rms: weight lists must fit the robot") {
 TEST_CASE("reactions: insensitive directions change no reaction, and pinning them keeps the objective") {
   const Robot robot = default_robot();
   Setup s = make(robot, {});
-  const ReactionModel reactions(*s.regressor, s.parametrisation);
-  const Matrix flat = reactions.insensitive_directions();
+  const ReactionModel reactions(*s.regressor);
+  const Matrix flat = insensitive_directions(reactions, s.parametrisation);
   REQUIRE(flat.cols() >= 1);  // e.g. link 1's Ixy: joint 1 turns about z_1 only
   const Vector x = random_point(s.parametrisation.start, 2);
   const Vector moved = x + 3.0 * flat.col(0);

@@ -63,7 +63,7 @@ Prepared prepare(const Robot& robot, const Trajectory& trajectory, const std::st
   p.parametrisation = parametrisation;
   p.objective = registry.create_objective(name, options);
   p.objective->use_factory(Factory(registry));
-  p.objective->prepare(ReactionModel(*p.regressor, p.parametrisation));
+  p.objective = test::composed(p.objective, *p.regressor, p.parametrisation);
   return p;
 }
 
@@ -73,7 +73,7 @@ Parametrisation sevenpoint(const Robot& robot) { return PluginRegistry().create_
 Parametrisation parameters_as_variables(const Robot& robot) {
   const Index n = kLinkParameters * robot.joint_count();
   Parametrisation p;
-  p.map = Matrix::Identity(n, n);
+  p.map = Matrix::Identity(n, n).sparseView();
   p.offset = Vector::Zero(n);
   p.lower = Vector::Constant(n, -kInf);
   p.upper = Vector::Constant(n, kInf);
@@ -489,7 +489,7 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
        }) {
     INFO(bad.name);
     const auto objective = registry.create_objective(bad.name, bad.options);
-    CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor, p)), bad.message, OptionError);
+    CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor)), bad.message, OptionError);
   }
   const auto sum = registry.create_objective("sum", {{"terms", "rms"}, {"term.rms.moment", "bearing"}});
   CHECK_THROWS_WITH_AS(sum->use_factory(Factory(registry)), doctest::Contains("objective rms: option moment=bearing is invalid"),
@@ -497,7 +497,7 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
   const auto unknown = registry.create_objective("sum", {{"terms", "rms,peak"}});
   CHECK_THROWS_AS(unknown->use_factory(Factory(registry)), PluginError);
   const auto not_ready = registry.create_objective("sum", {{"terms", "rms"}});
-  CHECK_THROWS_WITH(not_ready->prepare(ReactionModel(regressor, p)), doctest::Contains("use_factory() was not called"));
+  CHECK_THROWS_WITH(not_ready->prepare(ReactionModel(regressor)), doctest::Contains("use_factory() was not called"));
 }
 
 TEST_CASE("objectives: cfw plugins lists every option with its help") {
@@ -601,9 +601,10 @@ TEST_CASE("max: per-sample rows beyond the memory limit are refused with their e
   const test::CommandResult max = test::run_cli(run + "max", "CFW_MEMORY_LIMIT=1G");
   INFO(max.output);
   CHECK(max.exit_code == 2);
-  CHECK(max.output.find("the objective's per-sample rows, 300000 x 41 (3 rows x 100000 samples) (12 of them, one per "
-                        "joint and force or moment, for 40 design variables) would need about 1.1 GiB of memory, more "
-                        "than the limit of 1.0 GiB") != std::string::npos);
+  // Rows over the 60 inertial parameters (+1), whatever the model's variable count (40 here).
+  CHECK(max.output.find("the objective's per-sample rows, 300000 x 61 (3 rows x 100000 samples) (12 of them, one per "
+                        "joint and force or moment, over 60 inertial parameters) would need about 1.6 GiB of memory, "
+                        "more than the limit of 1.0 GiB") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "out.json"));
   const test::CommandResult bogus = test::run_cli(run + "max", "CFW_MEMORY_LIMIT=lots");
   CHECK(bogus.exit_code == 2);

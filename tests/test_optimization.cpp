@@ -173,7 +173,7 @@ class EnclosingCircles final : public Objective {
 
 Parametrisation free_variables(Index n) {
   Parametrisation p;
-  p.map = Matrix::Zero(kLinkParameters, n);
+  p.map = SparseMatrix(kLinkParameters, n);
   p.offset = Vector::Zero(kLinkParameters);
   p.lower = Vector::Constant(n, -1e20);
   p.upper = Vector::Constant(n, 1e20);

@@ -28,8 +28,7 @@ Trajectory puma_trajectory(Index samples) {
 std::shared_ptr<Objective> prepared_max(const Regressor& regressor, const Parametrisation& p,
                                         const OptionAssignments& options) {
   auto objective = PluginRegistry().create_objective("max", options);
-  objective->prepare(ReactionModel(regressor, p));
-  return objective;
+  return test::composed(objective, regressor, p);
 }
 
 Vector with_peaks(const Objective& objective, const Vector& x) {

@@ -42,10 +42,11 @@ class ScaledLinks final : public cfw::Model {
     const cfw::Vector original = robot.inertial_parameters();
     cfw::Parametrisation p;
     // phi = map * s: column i holds link i's original parameters in its ten rows.
-    p.map = cfw::Matrix::Zero(n * cfw::kLinkParameters, n);
+    cfw::Matrix map = cfw::Matrix::Zero(n * cfw::kLinkParameters, n);
     for (cfw::Index i = 0; i < n; ++i)
-      p.map.block(i * cfw::kLinkParameters, i, cfw::kLinkParameters, 1) =
+      map.block(i * cfw::kLinkParameters, i, cfw::kLinkParameters, 1) =
           original.segment(i * cfw::kLinkParameters, cfw::kLinkParameters);
+    p.map = map.sparseView();
     p.offset = cfw::Vector::Zero(n * cfw::kLinkParameters);
     p.lower = cfw::Vector::Constant(n, min_scale_);
     p.upper = cfw::Vector::Constant(n, max_scale_);

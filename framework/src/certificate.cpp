@@ -20,6 +20,8 @@
 // least squares; then a least-norm correction of u that makes the dual equality hold (solved
 // with CHOLMOD; tangential to the active directions, so that it costs only second order), then
 // the scaling into the norm budgets.
+#include "memory.hpp"
+
 #include <cfw/certificate.hpp>
 #include <cfw/error.hpp>
 #include <cfw/least_squares.hpp>
@@ -354,6 +356,156 @@ std::optional<Vector> polish(const std::vector<NormTerm>& terms, const std::vect
   return y;
 }
 
+// Active bounds and linear rows of the model's variables at x, as c^T x <= beta; bounds by index
+// (dense unit vectors would cost variables^2 for a large model).
+struct ActiveSet {
+  std::vector<ActiveConstraint> rows;  // linear rows (and, for small problems, the bounds)
+  std::vector<char> at_bound;          // per model variable: 0 free, -1 at its lower, +1 at its upper bound
+};
+
+ActiveSet active_set(const Problem& problem, const VectorRef& x, bool bounds_as_rows) {
+  const Index m = problem.model_variable_count();
+  ActiveSet set;
+  set.at_bound.assign(static_cast<std::size_t>(m), 0);
+  const auto near = [](double slack, double bound) { return slack <= 1e-6 * std::max(1.0, std::abs(bound)); };
+  for (Index i = 0; i < m; ++i) {
+    const double lower = problem.lower()[i], upper = problem.upper()[i];
+    if (std::isfinite(upper) && near(upper - x[i], upper)) {
+      set.at_bound[static_cast<std::size_t>(i)] = 1;
+      if (bounds_as_rows) set.rows.push_back({Vector::Unit(m, i), upper});
+    }
+    if (std::isfinite(lower) && near(x[i] - lower, lower)) {
+      set.at_bound[static_cast<std::size_t>(i)] = -1;
+      if (bounds_as_rows) set.rows.push_back({-Vector::Unit(m, i), -lower});
+    }
+  }
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const Vector row = problem.linear_matrix().row(r).head(m).transpose();
+    const double ax = row.dot(x.head(m)), lower = problem.linear_lower()[r], upper = problem.linear_upper()[r];
+    if (std::isfinite(upper) && near(upper - ax, upper)) set.rows.push_back({row, upper});
+    if (std::isfinite(lower) && near(ax - lower, lower)) set.rows.push_back({-row, -lower});
+  }
+  return set;
+}
+
+// The dual point of a large model (more than kLargeCertificate variables), built over the
+// inertial parameters: blocks B over [phi; 1] with phi = M x + o, so that B M is never formed
+// (it would be dense, rows x variables). u = w e on each term's active block (alpha w e over a
+// peak's active blocks, alpha and the active linear rows' nu fitted by NNLS on the stationarity
+// rows of the variables not at a bound), u = 0 at a kink; every remainder of the dual equality
+// E = M^T sum B^T u + sum nu c goes to the multipliers of finite bounds (the same device as
+// bound_with above). Valid whatever u and nu are; without the least-norm correction, a variable
+// with no finite bound on the side its remainder needs leaves a residual (no bound then).
+DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, const Vector& offset,
+                           const std::vector<NormTerm>& terms, const std::vector<std::vector<double>>& norms,
+                           const ActiveSet& active, const Vector& phi_y, const VectorRef& x, double objective,
+                           Tolerances tolerances) {
+  const Index m = problem.model_variable_count(), np = map.rows();
+  struct Block {
+    Index term;
+    const Matrix* map;
+    Vector direction;
+    bool peak;
+  };
+  std::vector<Block> blocks;
+  std::vector<Index> peak_terms;
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
+    const double peak = *std::max_element(norms[k].begin(), norms[k].end());
+    if (at_kink(terms[k].weight, peak, objective, tolerances.kink) || !(peak > 0)) continue;  // u = 0
+    const std::size_t first = blocks.size();
+    for (std::size_t j = 0; j < norms[k].size(); ++j)
+      if (active_block(norms[k][j], peak, tolerances.activity))
+        blocks.push_back({static_cast<Index>(k), &terms[k].blocks[j], terms[k].blocks[j] * phi_y / norms[k][j], false});
+    if (blocks.size() - first > 1) {
+      for (std::size_t b = first; b < blocks.size(); ++b) blocks[b].peak = true;
+      peak_terms.push_back(static_cast<Index>(k));
+    }
+  }
+  const auto weight = [&](const Block& b) { return terms[static_cast<std::size_t>(b.term)].weight; };
+  const auto phi_part = [&](const Block& b, const Vector& u) { return Vector(b.map->leftCols(np).transpose() * u); };
+  std::vector<Index> free;
+  for (Index i = 0; i < m; ++i)
+    if (active.at_bound[static_cast<std::size_t>(i)] == 0) free.push_back(i);
+  const Index rows = static_cast<Index>(free.size() + peak_terms.size());
+  std::vector<std::size_t> peak_blocks;
+  Vector fixed = Vector::Zero(np);
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    if (blocks[b].peak) peak_blocks.push_back(b);
+    else fixed += weight(blocks[b]) * phi_part(blocks[b], blocks[b].direction);
+  const Index unknowns = static_cast<Index>(peak_blocks.size() + active.rows.size());
+  require_memory(static_cast<double>(rows) * static_cast<double>(unknowns) * sizeof(double),
+                 fmt::format("the certificate's stationarity fit ({} free variables x {} multipliers)", free.size(), unknowns));
+  const auto free_rows = [&](const Vector& full) {
+    Vector part(static_cast<Index>(free.size()));
+    for (std::size_t r = 0; r < free.size(); ++r) part[static_cast<Index>(r)] = full[free[r]];
+    return part;
+  };
+  const Vector fixed_x = map.transpose() * fixed;
+  double scale = std::max(1.0, fixed_x.cwiseAbs().maxCoeff());
+  Matrix K = Matrix::Zero(rows, unknowns);
+  Vector h = Vector::Zero(rows);
+  h.head(static_cast<Index>(free.size())) = -free_rows(fixed_x);
+  for (std::size_t f = 0; f < peak_blocks.size(); ++f) {
+    const Block& b = blocks[peak_blocks[f]];
+    const Vector column = map.transpose() * (weight(b) * phi_part(b, b.direction));
+    scale = std::max(scale, column.cwiseAbs().maxCoeff());
+    K.col(static_cast<Index>(f)).head(static_cast<Index>(free.size())) = free_rows(column);
+  }
+  for (std::size_t a = 0; a < active.rows.size(); ++a)
+    K.col(static_cast<Index>(peak_blocks.size() + a)).head(static_cast<Index>(free.size())) = free_rows(active.rows[a].normal);
+  for (std::size_t p = 0; p < peak_terms.size(); ++p) {
+    const Index row = static_cast<Index>(free.size() + p);
+    h[row] = scale;
+    for (std::size_t f = 0; f < peak_blocks.size(); ++f)
+      if (blocks[peak_blocks[f]].term == peak_terms[p]) K(row, static_cast<Index>(f)) = scale;
+  }
+  const Vector z = unknowns > 0 ? nonnegative_least_squares(K, h) : Vector();
+
+  // u, its image over phi and its constant part.
+  Vector g_phi = Vector::Zero(np);
+  double dual = 0;
+  std::vector<double> used(terms.size(), 0.0);
+  for (std::size_t b = 0, f = 0; b < blocks.size(); ++b) {
+    const double alpha = blocks[b].peak ? z[static_cast<Index>(f++)] : 1.0;
+    const Vector u = alpha * weight(blocks[b]) * blocks[b].direction;
+    g_phi += phi_part(blocks[b], u);
+    dual += u.dot(blocks[b].map->col(np));
+    used[static_cast<std::size_t>(blocks[b].term)] += u.norm();
+  }
+  dual += g_phi.dot(offset);
+  const Vector gradient = map.transpose() * g_phi;  // of the minorant at the point, over x
+  Vector equality = gradient;
+  DualPoint point;
+  for (std::size_t a = 0; a < active.rows.size(); ++a) {
+    const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
+    equality += nu * active.rows[a].normal;
+    dual -= nu * active.rows[a].bound;
+    point.complementarity += nu * (active.rows[a].bound - active.rows[a].normal.dot(x.head(m)));
+  }
+  const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
+  // KKT: free variables need a zero remainder, those at a bound one of the sign its multiplier takes.
+  double kkt = 0;
+  for (Index i = 0; i < m; ++i) {
+    const char side = active.at_bound[static_cast<std::size_t>(i)];
+    kkt = std::max(kkt, side == 0 ? std::abs(equality[i]) : std::max(0.0, -side * equality[i]));
+  }
+  point.stationarity = kkt / relative_to;
+  for (Index i = 0; i < m; ++i) {
+    const double e = equality[i];
+    const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
+    if (e == 0 || !std::isfinite(limit)) continue;
+    dual += e * limit;
+    equality[i] = 0;
+  }
+  double scale_down = 1;
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    if (used[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
+  point.bound = dual / scale_down;
+  point.residual = equality.cwiseAbs().maxCoeff() / relative_to;
+  return point;
+}
+
 }  // namespace
 
 std::string Certificate::describe() const {
@@ -411,10 +563,56 @@ void check_certificate_contract(const Certificate& c, const std::string& objecti
         objective_plugin, c.lower_bound, c.objective));
 }
 
+// The certificate of a large model (certificate.hpp, kLargeCertificate): over the inertial
+// parameters, with large_dual_point.
+Certificate certify_large(const Problem& problem, const ComposedObjective& objective, const VectorRef& x, Certificate c) {
+  const Index np = objective.parameter_count();
+  const Vector v = objective.lift(x);
+  const std::vector<NormTerm> terms = objective.inner().certificate_terms(v);
+  if (terms.empty()) {
+    c.reason = "the objective gives no convex form to bound it with";
+    return c;
+  }
+  c.terms_given = true;
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    for (const Matrix& block : terms[k].blocks)
+      if (block.cols() != np + 1)
+        throw Error(fmt::format("certificate term {} has a block of {} columns, expected {}", k, block.cols(), np + 1));
+  Vector y(np + 1);
+  y << v.head(np), 1.0;
+  c.minorant = minorant_value(terms, v.head(np));
+  c.minorant_tolerance = contract_tolerance(terms, v.head(np), c.objective);
+  const ActiveSet active = active_set(problem, x, false);
+  c.active_constraints = static_cast<Index>(active.rows.size());
+  for (const char side : active.at_bound) c.active_constraints += side != 0;
+  const std::vector<std::vector<double>> norms = block_norms(terms, y);
+  DualPoint best;
+  for (const double activity : {1e-6, 1e-5, 1e-4, 1e-3})
+    for (const double kink : {0.0, 1e-6, 1e-4})
+      best = better(best, large_dual_point(problem, objective.map(), objective.offset(), terms, norms, active, y, x,
+                                           c.objective, {activity, kink}));
+  c.stationarity = best.stationarity;
+  c.complementarity = best.complementarity;
+  c.dual_residual = best.residual;
+  if (!(best.residual <= kRoundOff)) {
+    c.reason = fmt::format("no dual-feasible point near this one (dual residual {:.1e}: a variable without a finite "
+                           "bound on one side moves the reactions at this point)", c.dual_residual);
+    return c;
+  }
+  c.lower_bound = best.bound;
+  c.gap = (c.objective - c.lower_bound) / std::max(1.0, std::abs(c.objective));
+  c.available = true;
+  return c;
+}
+
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x) {
   Certificate c;
   const Index m = problem.model_variable_count();
   c.primal_infeasibility = problem.constraint_violation(x);
+  if (const auto* composed = dynamic_cast<const ComposedObjective*>(&objective); composed && m > kLargeCertificate) {
+    c.objective = problem.objective(x);
+    return certify_large(problem, *composed, x, c);
+  }
   const std::vector<NormTerm> terms = objective.certificate_terms(x);
   // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
   c.objective = problem.objective(x);
@@ -432,19 +630,7 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
   c.minorant_tolerance = contract_tolerance(terms, x.head(m), c.objective);
 
   // Active bounds and linear rows, as c^T x <= beta.
-  std::vector<ActiveConstraint> active;
-  const auto near = [](double slack, double bound) { return slack <= 1e-6 * std::max(1.0, std::abs(bound)); };
-  for (Index i = 0; i < m; ++i) {
-    const double lower = problem.lower()[i], upper = problem.upper()[i];
-    if (std::isfinite(upper) && near(upper - x[i], upper)) active.push_back({Vector::Unit(m, i), upper});
-    if (std::isfinite(lower) && near(x[i] - lower, lower)) active.push_back({-Vector::Unit(m, i), -lower});
-  }
-  for (Index r = 0; r < problem.linear_count(); ++r) {
-    const Vector row = problem.linear_matrix().row(r).head(m).transpose();
-    const double ax = row.dot(x.head(m)), lower = problem.linear_lower()[r], upper = problem.linear_upper()[r];
-    if (std::isfinite(upper) && near(upper - ax, upper)) active.push_back({row, upper});
-    if (std::isfinite(lower) && near(ax - lower, lower)) active.push_back({-row, -lower});
-  }
+  const std::vector<ActiveConstraint> active = active_set(problem, x, true).rows;
   c.active_constraints = static_cast<Index>(active.size());
 
   // Every dual point gives a valid bound, so several are built and the best one counts: which

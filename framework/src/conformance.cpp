@@ -207,7 +207,7 @@ Report solve_reference(const std::string& plugin, Solver& solver, const Referenc
   Report report;
   const ReferenceObjective objective(spec.nonlinear);
   Parametrisation p;
-  p.map = Matrix::Zero(0, kReferenceVariables);
+  p.map = SparseMatrix(0, kReferenceVariables);
   p.offset = Vector(0);
   p.lower = Vector::Constant(kReferenceVariables, -kInfinity);
   p.upper = Vector::Constant(kReferenceVariables, kInfinity);
@@ -656,10 +656,12 @@ Report check_working_set(const std::string& plugin, Objective& objective, const 
   return report;
 }
 
-Report check_objective(const std::string& plugin, Objective& objective, const ReactionModel& reactions,
+Report check_objective(const std::string& plugin, Objective& phi_objective, const ReactionModel& reactions,
                        const Parametrisation& p, const Settings& settings) {
   Report report;
-  if (!guarded(report, plugin, "prepare", "prepare()", [&] { objective.prepare(reactions); })) return report;
+  if (!guarded(report, plugin, "prepare", "prepare()", [&] { phi_objective.prepare(reactions); })) return report;
+  // Checked as the kernel solves it: composed with the model's map, over the model's variables.
+  ComposedObjective objective(phi_objective, p);
   const Index nx = p.variable_count();
   Index na = 0;
   Vector aux_lower, aux_upper;
@@ -795,7 +797,7 @@ Report check_plugin(const PluginRegistry& registry, PluginKind kind, const std::
             regressor = std::make_unique<Regressor>(settings.robot, trajectory_for(settings));
           }))
         break;
-      const ReactionModel reactions(*regressor, parametrisation);
+      const ReactionModel reactions(*regressor);
       const RegistryObjectives factory(registry);  // valid until prepare() returns
       if (!guarded(report, plugin, "create", "use_factory()", [&] { objective->use_factory(factory); })) break;
       report.append(check_objective(plugin, *objective, reactions, parametrisation, settings));

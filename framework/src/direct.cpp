@@ -126,7 +126,7 @@ class DirectRmsObjective final : public Objective {
     double weight;
   };
   Robot robot_;
-  Matrix map_;
+  SparseMatrix map_;
   Vector offset_;
   Matrix q_, qd_, qdd_;
   Vector sample_weights_;

@@ -13,7 +13,7 @@ namespace cfw {
 class ObservedObjective final : public Objective {
  public:
   using Observer = std::function<void(long evaluation, double value)>;
-  ObservedObjective(const Objective& objective, Observer observer)
+  ObservedObjective(Objective& objective, Observer observer)
       : objective_(objective), observer_(std::move(observer)) {}
 
   // Only evaluations between observe(true) and observe(false) are reported, numbered from 1.
@@ -47,9 +47,10 @@ class ObservedObjective final : public Objective {
   Matrix constraint_hessian(const VectorRef& x, const VectorRef& multipliers) const override {
     return objective_.constraint_hessian(x, multipliers);
   }
+  bool update_working_set(const VectorRef& x) override { return objective_.update_working_set(x); }
 
  private:
-  const Objective& objective_;
+  Objective& objective_;
   Observer observer_;
   mutable bool observing_ = false;
   mutable long evaluations_ = 0;

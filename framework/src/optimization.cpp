@@ -44,6 +44,11 @@ void check_capabilities(const Problem& problem, const SolverCapabilities& can, c
     throw OptionError(fmt::format("solver {} cannot take {}: this problem has {}{}", solver, what, count,
                                   can.hint.empty() ? "" : "; " + can.hint));
   };
+  if (can.dense && problem.variable_count() > kDenseVariableLimit)
+    throw OptionError(fmt::format("solver {} keeps dense matrices over its variables and takes at most {} of them (the "
+                                  "size limit for dense solvers); this problem has {}: use ipopt (lifted, sparse) or "
+                                  "nlopt.algorithm=mma",
+                                  solver, kDenseVariableLimit, problem.variable_count()));
   if (bounded > 0 && !can.bounds) refuse(bounded, "bounds on the variables");
   if (linear > 0 && !can.linear_inequalities) refuse(linear, "linear inequality constraints");
   if (nonlinear > 0 && !can.nonlinear_inequalities) refuse(nonlinear, "nonlinear inequality constraints");
@@ -137,27 +142,31 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const Parametrisation model_parametrisation =
       call_plugin(model_plugin, "parametrise", [&] { return model->parametrise(robot); });
   validate(model_parametrisation, model_plugin);
-  const std::optional<Reduction> reduction =
-      pin_insensitive_directions(model_parametrisation, ReactionModel(regressor, model_parametrisation));
+  const ReactionModel reactions(regressor);
+  const std::optional<Reduction> reduction = pin_insensitive_directions(model_parametrisation, reactions);
   const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
   result.start = nearest_design(model_parametrisation, robot.inertial_parameters());
   // In reduced variables the start is a step from the reduction's origin (the model's start).
   const Vector solver_start =
       reduction ? Vector(reduction->basis.completeOrthogonalDecomposition().solve(result.start.x - reduction->origin))
                 : result.start.x;
-  const ReactionModel reactions(regressor, parametrisation);
-  // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead.
+  // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead,
+  // in the model's variables. Otherwise the objective works on the inertial parameters and the
+  // kernel composes it with the model's map.
   const std::shared_ptr<Objective> evaluated =
       request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
   call_plugin(objective_plugin, "prepare", [&] { evaluated->prepare(reactions); });
+  ObservedObjective observed(*evaluated, request.on_evaluation);
+  std::optional<ComposedObjective> composed;
+  if (request.evaluation == Evaluation::regressor) composed.emplace(observed, parametrisation, objective_plugin);
+  Objective& solved = composed ? static_cast<Objective&>(*composed) : observed;  // over the model's variables
   // A screening objective chooses its first working set at the start point, before the Problem
   // (which takes the Jacobian's pattern of the working set) exists.
   const bool screened = call_plugin(objective_plugin, "update_working_set", [&] {
-    return evaluated->update_working_set(Problem::start_point(parametrisation, *evaluated, solver_start));
+    return solved.update_working_set(Problem::start_point(parametrisation, solved, solver_start));
   });
-  const ObservedObjective observed(*evaluated, request.on_evaluation);
   std::optional<Problem> problem;
-  problem.emplace(parametrisation, observed, objective_plugin, solver_start);
+  problem.emplace(parametrisation, solved, objective_plugin, solver_start);
   result.setup_seconds = seconds_since(setup_start);
   result.variable_count = model_parametrisation.variable_count() + problem->variable_count() - problem->model_variable_count();
 
@@ -211,13 +220,13 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
     bool settled = false;
     while (is_success(result.summary.status)) {
       if (!call_plugin(objective_plugin, "update_working_set",
-                       [&] { return evaluated->update_working_set(result.summary.x); })) {
+                       [&] { return solved.update_working_set(result.summary.x); })) {
         settled = true;
         break;
       }
       // The grown working set (also when the round limit ends the loop: z and the violation
       // below are evaluated on the objective's current rows).
-      problem.emplace(parametrisation, observed, objective_plugin, Vector(result.summary.x.head(m)));
+      problem.emplace(parametrisation, solved, objective_plugin, Vector(result.summary.x.head(m)));
       if (result.summary.working_set_rows.size() == kMaxScreeningRounds) break;
       SolverSummary round = solve_round();
       round.initial_objective = initial;
@@ -245,7 +254,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.original_objective = original;
   result.optimized_objective = problem->objective(x);
   result.summary.objective = result.optimized_objective;
-  result.certificate = call_plugin(objective_plugin, "certificate_terms", [&] { return certify(*problem, *evaluated, x); });
+  result.certificate = call_plugin(objective_plugin, "certificate_terms", [&] { return certify(*problem, solved, x); });
   check_certificate_contract(result.certificate, objective_plugin);
   result.solver_status = result.summary.status;
   result.summary.status = judged_status(result.solver_status, result.certificate, result.start.objective,

@@ -60,7 +60,11 @@ void validate(const Parametrisation& p, const std::string& model) {
           throw PluginError(fmt::format("{}: parametrise returned {} in the {} at entry ({}, {})", model,
                                         non_finite(m(r, c)), what, r, c));
   };
-  require_finite(p.map, "map");
+  for (Index c = 0; c < p.map.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(p.map, c); it; ++it)
+      if (!std::isfinite(it.value()))
+        throw PluginError(fmt::format("{}: parametrise returned {} in the map at entry ({}, {})", model,
+                                      non_finite(it.value()), it.row(), c));
   require_finite(p.offset, "offset");
   require_finite(p.start, "start point");
 }
@@ -163,17 +167,48 @@ Problem::Problem(const Parametrisation& p, const Objective& objective, std::stri
   const Vector& model_x = model_start ? *model_start : p.start;
   if (model_x.size() != nx) throw InputError(fmt::format("warm start has size {}, expected {}", model_x.size(), nx));
   start_ = with_auxiliary_start(model_x.cwiseMax(p.lower).cwiseMin(p.upper));
-  if (nonlinear_count() > 0) {
-    const SparseRowMatrix pattern = evaluate("sparse_constraint_jacobian", [&] {
-      SparseRowMatrix j = objective.sparse_constraint_jacobian(start_);
-      j.makeCompressed();
-      check_finite("sparse_constraint_jacobian", j);
-      return j;
-    });
-    jacobian_nonzeros_ = pattern.nonZeros();
-    jacobian_rows_.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
-    jacobian_columns_.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
+  // Solvers see the lifted form through the same guards (a dynamic_cast: the objective's type
+  // decides, so that every Problem of a composed objective offers it).
+  composed_ = dynamic_cast<const ComposedObjective*>(&objective);
+  if (!prefers_lifted()) require_pattern();
+  if (liftable() && nonlinear_count() > 0) {
+    const SparseRowMatrix pattern =
+        evaluate("sparse_constraint_jacobian", [&] { return composed_->lifted_sparse_jacobian(lift(start_)); });
+    if (pattern.rows() != nonlinear_count())
+      throw PluginError(fmt::format("{}: sparse_constraint_jacobian returned {} rows, expected {}", objective_plugin_,
+                                    pattern.rows(), nonlinear_count()));
+    lifted_rows_.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
+    lifted_columns_.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
   }
+}
+
+// The x-space Jacobian's pattern, at the start point: at construction, or (for a problem that
+// prefers the lifted form, where it can be large) when first asked for.
+void Problem::require_pattern() const {
+  if (pattern_known_ || nonlinear_count() == 0) return;
+  const SparseRowMatrix pattern = evaluate("sparse_constraint_jacobian", [&] {
+    SparseRowMatrix j = objective_.sparse_constraint_jacobian(start_);
+    j.makeCompressed();
+    check_finite("sparse_constraint_jacobian", j);
+    return j;
+  });
+  jacobian_nonzeros_ = pattern.nonZeros();
+  jacobian_rows_.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
+  jacobian_columns_.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
+  pattern_known_ = true;
+}
+
+Index Problem::nonlinear_jacobian_nonzeros() const {
+  require_pattern();
+  return jacobian_nonzeros_;
+}
+const std::vector<int>& Problem::nonlinear_jacobian_row_starts() const {
+  require_pattern();
+  return jacobian_rows_;
+}
+const std::vector<int>& Problem::nonlinear_jacobian_columns() const {
+  require_pattern();
+  return jacobian_columns_;
 }
 
 Vector Problem::with_auxiliary_start(const VectorRef& model_x) const {
@@ -289,6 +324,7 @@ Matrix Problem::nonlinear_jacobian(const VectorRef& x) const {
 
 SparseRowMatrix Problem::nonlinear_jacobian_sparse(const VectorRef& x) const {
   check_point(x, "sparse_constraint_jacobian");
+  require_pattern();
   ++counts_.jacobian;
   return evaluate("sparse_constraint_jacobian", [&] {
     SparseRowMatrix j = objective_.sparse_constraint_jacobian(x);
@@ -323,6 +359,88 @@ double Problem::constraint_violation(const VectorRef& x) const {
   if (linear_count() > 0) worst = std::max(worst, violation(linear_ * x, linear_lower_, linear_upper_));
   if (nonlinear_count() > 0) worst = std::max(worst, violation(constraint_values(x), nonlinear_lower_, nonlinear_upper_));
   return worst;
+}
+
+// The lifted form (problem.hpp). v = [phi; auxiliaries]; its entries are named by position.
+namespace {
+const SparseMatrix kNoMap;
+const Vector kNoOffset;
+}  // namespace
+
+bool Problem::prefers_lifted() const { return liftable() && model_variables_ > composed_->parameter_count(); }
+Index Problem::parameter_count() const { return liftable() ? composed_->parameter_count() : 0; }
+const SparseMatrix& Problem::map() const { return liftable() ? composed_->map() : kNoMap; }
+const Vector& Problem::offset() const { return liftable() ? composed_->offset() : kNoOffset; }
+
+Vector Problem::lift(const VectorRef& x) const {
+  check_point(x, "lift");
+  if (!liftable()) throw Error("Problem::lift: the objective is not composed with a model's map");
+  return composed_->lift(x);
+}
+
+void Problem::check_lifted_point(const VectorRef& v, const char* call) const {
+  if (!liftable()) throw Error(fmt::format("Problem: {} of the lifted form, but the objective is not composed", call));
+  const Index expected = parameter_count() + variable_count() - model_variables_;
+  if (v.size() != expected)
+    throw PluginError(fmt::format("{}: {} was asked for a lifted point of size {}, expected {}: the solver's fault",
+                                  objective_plugin_, call, v.size(), expected));
+  for (Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw PluginError(fmt::format("{}: {} was asked for a lifted point with {} at entry {}: the solver's fault",
+                                    objective_plugin_, call, non_finite(v[i]), i));
+}
+
+double Problem::lifted_objective(const VectorRef& v) const {
+  check_lifted_point(v, "value");
+  ++counts_.objective;
+  return evaluate("value", [&] {
+    const double f = composed_->inner().value(v);
+    if (!std::isfinite(f)) throw PluginError(fmt::format("{}: value returned {}", objective_plugin_, non_finite(f)));
+    return f;
+  });
+}
+
+Vector Problem::lifted_gradient(const VectorRef& v) const {
+  check_lifted_point(v, "gradient");
+  ++counts_.gradient;
+  return evaluate("gradient", [&] { return composed_->lifted_gradient(v); });
+}
+
+Matrix Problem::lifted_hessian(const VectorRef& v, double sigma, const VectorRef& multipliers) const {
+  check_lifted_point(v, "hessian");
+  check_size(objective_plugin_, "hessian: constraint multipliers", multipliers.size(), nonlinear_count());
+  ++counts_.hessian;
+  Matrix h = sigma * evaluate("hessian", [&] { return composed_->lifted_hessian(v); });
+  if (nonlinear_count() > 0)
+    h += evaluate("constraint_hessian", [&] { return composed_->lifted_constraint_hessian(v, multipliers); });
+  return h;
+}
+
+Vector Problem::lifted_nonlinear(const VectorRef& v) const {
+  check_lifted_point(v, "constraints");
+  ++counts_.constraints;
+  return evaluate("constraints", [&] {
+    Vector c = composed_->inner().constraints(v);
+    check_result("constraints", c, nonlinear_count(), 1, true);
+    return c;
+  });
+}
+
+SparseRowMatrix Problem::lifted_jacobian_sparse(const VectorRef& v) const {
+  check_lifted_point(v, "sparse_constraint_jacobian");
+  ++counts_.jacobian;
+  return evaluate("sparse_constraint_jacobian", [&] {
+    const SparseRowMatrix j = composed_->lifted_sparse_jacobian(v);
+    const bool same = j.rows() == nonlinear_count() &&
+                      j.nonZeros() == static_cast<Index>(lifted_columns_.size()) &&
+                      std::equal(lifted_rows_.begin(), lifted_rows_.end(), j.outerIndexPtr()) &&
+                      std::equal(lifted_columns_.begin(), lifted_columns_.end(), j.innerIndexPtr());
+    if (!same)
+      throw PluginError(fmt::format("{}: sparse_constraint_jacobian ({}x{}, {} stored entries here, {} at the start) "
+                                    "changed its size or sparsity pattern: it must not depend on the point",
+                                    objective_plugin_, j.rows(), j.cols(), j.nonZeros(), lifted_columns_.size()));
+    return j;
+  });
 }
 
 }  // namespace cfw

@@ -10,43 +10,38 @@
 
 namespace cfw {
 
-ReactionModel::ReactionModel(const Regressor& regressor, const Parametrisation& parametrisation)
-    : regressor_(regressor) {
-  const Index p = regressor.parameter_count();
-  if (parametrisation.map.rows() != p || parametrisation.offset.size() != p)
-    throw Error(fmt::format("model map is {}x{} with offset {}, expected {} rows (10 per link)",
-                            parametrisation.map.rows(), parametrisation.map.cols(), parametrisation.offset.size(), p));
-  map_.resize(p, parametrisation.map.cols() + 1);
-  map_ << parametrisation.map, parametrisation.offset;
-}
+ReactionModel::ReactionModel(const Regressor& regressor) : regressor_(regressor) {}
 
 // Objectives keep one matrix per joint and quantity (force, moment), so each request is checked
 // as that many: the first one already refuses a problem too large, before anything is built.
 void ReactionModel::require_terms_memory(double bytes_per_term, const std::string& what) const {
   const Index terms = 2 * joint_count();
   require_memory(static_cast<double>(terms) * bytes_per_term,
-                 fmt::format("the objective's {} ({} of them, one per joint and force or moment, for {} design "
-                             "variables)",
+                 fmt::format("the objective's {} ({} of them, one per joint and force or moment, over {} inertial "
+                             "parameters)",
                              what, terms, variable_count()));
 }
 
+// Joint `joint` carries links joint..n: its regressor covers the last 10(n - joint) parameters.
 Matrix ReactionModel::mean_square_gram(Index joint, const std::vector<Index>& rows) const {
-  const double size = static_cast<double>(map_.cols());
-  require_terms_memory(size * size * sizeof(double), fmt::format("Gram matrices of {} x {}", map_.cols(), map_.cols()));
+  const Index size = variable_count() + 1;
+  require_terms_memory(static_cast<double>(size) * size * sizeof(double), fmt::format("Gram matrices of {} x {}", size, size));
   const Index columns = kLinkParameters * (joint_count() - joint);
-  Matrix gram = Matrix::Zero(columns, columns);
-  for (const Index r : rows) gram += regressor_.row_gram(joint, r);
-  const auto map = map_.bottomRows(columns);
-  return map.transpose() * gram * map;
+  Matrix gram = Matrix::Zero(size, size);
+  auto block = gram.block(variable_count() - columns, variable_count() - columns, columns, columns);
+  for (const Index r : rows) block += regressor_.row_gram(joint, r);
+  return gram;
 }
 
 Matrix ReactionModel::affine_rows(Index joint, const std::vector<Index>& rows) const {
-  const Index height = static_cast<Index>(rows.size()) * sample_count();
-  require_terms_memory(static_cast<double>(height) * static_cast<double>(map_.cols()) * sizeof(double),
-                       fmt::format("per-sample rows, {} x {} ({} rows x {} samples)", height, map_.cols(), rows.size(),
+  const Index height = static_cast<Index>(rows.size()) * sample_count(), width = variable_count() + 1;
+  require_terms_memory(static_cast<double>(height) * static_cast<double>(width) * sizeof(double),
+                       fmt::format("per-sample rows, {} x {} ({} rows x {} samples)", height, width, rows.size(),
                                    sample_count()));
-  const auto map = map_.bottomRows(kLinkParameters * (joint_count() - joint));
-  return regressor_.rows(joint, rows) * map;
+  const Index columns = kLinkParameters * (joint_count() - joint);
+  Matrix result = Matrix::Zero(height, width);
+  result.middleCols(variable_count() - columns, columns) = regressor_.rows(joint, rows);
+  return result;
 }
 
 }  // namespace cfw
@@ -55,54 +50,93 @@ namespace cfw {
 
 namespace {
 
-// Eigen-decomposition of sum_joints sum_rows of the mean-square Gram over the design variables:
-// how much each direction of x changes the reactions. Eigenvalues ascending; those at round-off
-// level (the first `flat` ones) belong to directions that change nothing.
+// How much each direction of x changes the reactions: the quadratic form x^T M^T G M x, G the sum
+// over joints and wrench rows of the mean-square Gram over phi. Its eigenvalues at round-off level
+// (below kFlat of the largest) belong to directions that change nothing.
+constexpr double kFlat = 1e-13;
+
+Matrix phi_gram(const ReactionModel& reactions) {
+  const Index np = reactions.variable_count();
+  const std::vector<Index> all_rows{force_x, force_y, force_z, moment_x, moment_y, moment_z};
+  Matrix gram = Matrix::Zero(np, np);
+  for (Index j = 0; j < reactions.joint_count(); ++j)
+    gram += reactions.mean_square_gram(j, all_rows).topLeftCorner(np, np);
+  return gram;
+}
+
+// M^T G M, dense in the model's variables: refused (InputError) beyond the memory limit.
+Eigen::SelfAdjointEigenSolver<Matrix> variable_gram_eigen(const ReactionModel& reactions, const Parametrisation& p) {
+  const double nx = static_cast<double>(p.variable_count());
+  require_memory(3 * nx * nx * sizeof(double), fmt::format("the insensitive directions of {} design variables", nx));
+  const Matrix map = p.map;
+  return Eigen::SelfAdjointEigenSolver<Matrix>(Matrix(map.transpose() * phi_gram(reactions) * map));
+}
+
+// The sensitive directions (orthonormal, variables x k) and their eigenvalues, ascending.
 struct Sensitivity {
-  Eigen::SelfAdjointEigenSolver<Matrix> eigen;
-  Index flat = 0;
+  Matrix sensitive;
+  Vector eigenvalues;
+  Index flat = 0;  // variables - k
 };
 
-Sensitivity sensitivity(const ReactionModel& reactions) {
-  const Index nx = reactions.variable_count();
-  const std::vector<Index> all_rows{force_x, force_y, force_z, moment_x, moment_y, moment_z};
-  Matrix gram = Matrix::Zero(nx, nx);
-  for (Index j = 0; j < reactions.joint_count(); ++j)
-    gram += reactions.mean_square_gram(j, all_rows).topLeftCorner(nx, nx);
-  Sensitivity s{Eigen::SelfAdjointEigenSolver<Matrix>(gram), 0};
-  const double largest = s.eigen.eigenvalues().cwiseAbs().maxCoeff();
-  while (s.flat < nx && s.eigen.eigenvalues()[s.flat] <= 1e-13 * largest) ++s.flat;
+// With more variables than phi the form has rank <= 10n: its eigenvectors of non-zero eigenvalue
+// are the right singular vectors of S = R M (G = R^T R), from the small eigenproblem S S^T, in
+// O(variables (10n)^2); otherwise the variables' own eigenproblem.
+Sensitivity sensitivity(const ReactionModel& reactions, const Parametrisation& p) {
+  const Index nx = p.variable_count(), np = reactions.variable_count();
+  Sensitivity s;
+  if (nx <= np) {
+    const auto eigen = variable_gram_eigen(reactions, p);
+    const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
+    while (s.flat < nx && eigen.eigenvalues()[s.flat] <= kFlat * largest) ++s.flat;
+    s.sensitive = eigen.eigenvectors().rightCols(nx - s.flat);
+    s.eigenvalues = eigen.eigenvalues().tail(nx - s.flat);
+    return s;
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix> g(phi_gram(reactions));
+  const Matrix root = g.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * g.eigenvectors().transpose();
+  const Matrix scaled = root * p.map;  // np x nx
+  const Eigen::SelfAdjointEigenSolver<Matrix> small(Matrix(scaled * scaled.transpose()));
+  const double largest = small.eigenvalues().cwiseAbs().maxCoeff();
+  Index small_flat = 0;
+  while (small_flat < np && small.eigenvalues()[small_flat] <= kFlat * largest) ++small_flat;
+  const Index k = np - small_flat;
+  s.eigenvalues = small.eigenvalues().tail(k);
+  s.sensitive = scaled.transpose() * small.eigenvectors().rightCols(k) * s.eigenvalues.cwiseSqrt().cwiseInverse().asDiagonal();
+  s.flat = nx - k;
   return s;
 }
 
 }  // namespace
 
-Matrix ReactionModel::insensitive_directions() const {
-  const Sensitivity s = sensitivity(*this);
-  return s.eigen.eigenvectors().leftCols(s.flat);
+Matrix insensitive_directions(const ReactionModel& reactions, const Parametrisation& p) {
+  const auto eigen = variable_gram_eigen(reactions, p);
+  const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
+  Index flat = 0;
+  while (flat < p.variable_count() && eigen.eigenvalues()[flat] <= kFlat * largest) ++flat;
+  return eigen.eigenvectors().leftCols(flat);
 }
 
 std::optional<Reduction> pin_insensitive_directions(const Parametrisation& p, const ReactionModel& reactions) {
   if (!p.lower.array().isInf().all() || !p.upper.array().isInf().all()) return std::nullopt;
-  const Sensitivity s = sensitivity(reactions);
-  const Index nx = p.variable_count(), k = s.flat;
-  if (k == 0) return std::nullopt;
-  const auto insensitive = s.eigen.eigenvectors().leftCols(k);
-  if (p.linear.count() > 0 &&
-      (p.linear.matrix * insensitive).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, p.linear.matrix.cwiseAbs().maxCoeff()))
-    return std::nullopt;
-  // The other eigenvectors, each scaled by 1/sqrt(eigenvalue): a unit step along any reduced
+  const Sensitivity s = sensitivity(reactions, p);
+  if (s.flat == 0) return std::nullopt;
+  // The linear rows must not see the insensitive directions: each row lies in the sensitive span.
+  if (p.linear.count() > 0) {
+    const Matrix outside = p.linear.matrix - (p.linear.matrix * s.sensitive) * s.sensitive.transpose();
+    if (outside.cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, p.linear.matrix.cwiseAbs().maxCoeff())) return std::nullopt;
+  }
+  // The sensitive directions, each scaled by 1/sqrt(eigenvalue): a unit step along any reduced
   // variable changes the mean-square reactions equally, which conditions the problem for
   // first-order and derivative-free solvers (SLSQP 219 -> 89 evaluations, COBYLA converges).
-  const Matrix basis = s.eigen.eigenvectors().rightCols(nx - k) *
-                       s.eigen.eigenvalues().tail(nx - k).cwiseSqrt().cwiseInverse().asDiagonal();
+  const Matrix basis = s.sensitive * s.eigenvalues.cwiseSqrt().cwiseInverse().asDiagonal();
   return Reduction{basis, p.start};
 }
 
 Parametrisation reduce(const Parametrisation& p, const Reduction& r) {
   Parametrisation reduced;
   const Index nz = r.basis.cols();
-  reduced.map = p.map * r.basis;
+  reduced.map = Matrix(p.map * r.basis).sparseView();
   reduced.offset = p.offset + p.map * r.origin;
   reduced.lower = Vector::Constant(nz, -std::numeric_limits<double>::infinity());
   reduced.upper = Vector::Constant(nz, std::numeric_limits<double>::infinity());

@@ -53,7 +53,7 @@ Vector fit(const Parametrisation& p, const Vector& original, const Vector& scale
   Vector h(rows);
   const Vector shift = p.lower.unaryExpr([](double l) { return std::isfinite(l) ? l : 0.0; });
   Matrix M(rows, nx);
-  M.topRows(p.map.rows()) = scale.asDiagonal() * p.map;
+  M.topRows(p.map.rows()) = scale.asDiagonal() * Matrix(p.map);
   h.head(p.map.rows()) = scale.cwiseProduct(original - p.offset);
   if (p.linear.count() > 0) {
     const Vector target = (p.linear.matrix * p.start).cwiseMax(p.linear.lower).cwiseMin(p.linear.upper);

@@ -46,6 +46,12 @@ struct Certificate {
   std::string describe() const;  // one line in plain words
 };
 
+// Above this many model variables, a composed objective (ComposedObjective) is certified over the
+// inertial parameters (its blocks never composed with the map: they would be dense in the
+// variables), with the remainders of the dual equality on the bounds' multipliers and without the
+// least-norm correction and polishing that smaller problems get (certificate.cpp).
+inline constexpr Index kLargeCertificate = 2000;
+
 // x holds the problem's variables (model then auxiliary); the bound concerns the model part.
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x);
 

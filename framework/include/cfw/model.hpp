@@ -18,9 +18,10 @@ struct LinearConstraints {
 };
 
 // What a model gives for one robot. The stacked inertial parameters of all links are affine in
-// the design variables: phi = map * x + offset (map is 10n x variables).
+// the design variables: phi = map * x + offset (map is 10n x variables, sparse: a model with
+// 10^5 variables costs O(nonzeros); objectives see phi, the kernel composes the map).
 struct Parametrisation {
-  Matrix map;
+  SparseMatrix map;
   Vector offset;
   Vector lower, upper;  // variable bounds (+-infinity allowed)
   LinearConstraints linear;

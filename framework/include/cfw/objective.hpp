@@ -1,6 +1,7 @@
 // Objective: a scalar measure of the reactions to minimise over the design variables.
 #pragma once
 
+#include <cfw/model.hpp>
 #include <cfw/options.hpp>
 #include <cfw/reactions.hpp>
 #include <cfw/types.hpp>
@@ -20,12 +21,13 @@ struct NonlinearConstraintBounds {
 class Objective;
 
 // One term of a convex minorant of an objective, for certificates (cfw/certificate.hpp):
-//   weight * max_j || blocks[j] [x; 1] ||_2   over the model variables x (no auxiliary ones).
+//   weight * max_j || blocks[j] [x; 1] ||_2   over the objective's variables x (no auxiliary
+//   ones): the inertial parameters phi for an objective plugin, a model's variables once composed.
 // A plain norm (an RMS) has one block; a peak over samples has one per sample (or only the
 // samples near the peak at the point asked about: a subset still gives a minorant).
 struct NormTerm {
   double weight = 0;
-  std::vector<Matrix> blocks;  // each rows x (model variables + 1)
+  std::vector<Matrix> blocks;  // each rows x (variables + 1)
 };
 
 // Creates objectives by name, from the run's plugin registry, for composite objectives (`sum`).
@@ -54,7 +56,8 @@ class Objective {
   virtual Vector auxiliary_upper() const { return {}; }
   virtual Vector auxiliary_start(const VectorRef& /*model_x*/) const { return {}; }
 
-  // x holds the model variables followed by the auxiliary ones.
+  // x holds the objective's variables (phi: ReactionModel::variable_count()) followed by the
+  // auxiliary ones; model_x above is that first part.
   virtual double value(const VectorRef& x) const = 0;
   virtual Vector gradient(const VectorRef& x) const = 0;
   virtual bool has_hessian() const { return false; }
@@ -84,6 +87,67 @@ class Objective {
   // auxiliary_start(model x) must be feasible for the full problem: the kernel reports the
   // model variables solved for with those auxiliaries. The default never screens.
   virtual bool update_working_set(const VectorRef& /*x*/) { return false; }
+};
+
+// An objective over a model's variables x (followed by the auxiliary ones), made of an objective
+// over the inertial parameters phi (every objective plugin: it prepares on a ReactionModel) and
+// the model's map phi = map x + offset. The kernel's one composition with the map: value and
+// auxiliaries at lift(x), gradient map^T g, Hessian map^T H map (dense in x: for small models),
+// constraints and Jacobian J map, working sets at lift(x), certificate blocks B [map offset; 0 1].
+// Problem also gives solvers the inner objective and the map (Problem::lifted_objective ...): a
+// formulation whose Hessian and Jacobians stay sparse however many variables the model has.
+class ComposedObjective final : public Objective {
+ public:
+  // `inner` is prepared; it must outlive this. Throws Error when the map is not 10n x variables.
+  // The inner objective's results are checked (size, finiteness) before they are composed: a
+  // PluginError naming `plugin` (a plugin_label), the call and the inertial parameter.
+  ComposedObjective(Objective& inner, const Parametrisation& parametrisation, std::string plugin = "objective");
+  const Objective& inner() const { return inner_; }
+  const SparseMatrix& map() const { return map_; }
+  const Vector& offset() const { return offset_; }
+  Index model_variable_count() const { return map_.cols(); }
+  Index parameter_count() const { return map_.rows(); }
+  // [map x + offset; auxiliaries], for x = [model variables; auxiliaries].
+  Vector lift(const VectorRef& x) const;
+  // The inner objective's derivatives at v = lift(x), checked (size, finiteness): what is composed
+  // below, and what a solver of the lifted form (Problem::lifted_gradient ...) takes as it is.
+  Vector lifted_gradient(const VectorRef& v) const;
+  Matrix lifted_hessian(const VectorRef& v) const;
+  Matrix lifted_constraint_hessian(const VectorRef& v, const VectorRef& multipliers) const;
+  SparseRowMatrix lifted_sparse_jacobian(const VectorRef& v) const;
+
+  void prepare(const ReactionModel&) override {}  // the inner objective is prepared already
+  Index auxiliary_count() const override { return inner_.auxiliary_count(); }
+  Vector auxiliary_lower() const override { return inner_.auxiliary_lower(); }
+  Vector auxiliary_upper() const override { return inner_.auxiliary_upper(); }
+  Vector auxiliary_start(const VectorRef& model_x) const override;
+  double value(const VectorRef& x) const override { return inner_.value(lift(x)); }
+  Vector gradient(const VectorRef& x) const override;
+  bool has_hessian() const override { return inner_.has_hessian(); }
+  Matrix hessian(const VectorRef& x) const override;
+  std::vector<NormTerm> certificate_terms(const VectorRef& x) const override;
+  NonlinearConstraintBounds constraint_bounds() const override { return inner_.constraint_bounds(); }
+  Vector constraints(const VectorRef& x) const override { return inner_.constraints(lift(x)); }
+  Matrix constraint_jacobian(const VectorRef& x) const override;
+  bool has_sparse_jacobian() const override { return inner_.has_sparse_jacobian(); }
+  SparseRowMatrix sparse_constraint_jacobian(const VectorRef& x) const override;
+  Matrix constraint_hessian(const VectorRef& x, const VectorRef& multipliers) const override;
+  bool update_working_set(const VectorRef& x) override { return inner_.update_working_set(lift(x)); }
+
+ private:
+  // d lift / dx: diag(map, I) for `auxiliaries` auxiliary variables.
+  SparseMatrix lifting(Index auxiliaries) const;
+  // L^T H L for a Hessian H over lift(x), dense in x (refused beyond the memory limit).
+  Matrix composed_hessian(const Matrix& hessian, Index auxiliaries) const;
+  // Throws PluginError unless `result` is rows x cols and finite; columns (and rows, unless they
+  // are constraints) index lift(x).
+  void check(const char* call, const Eigen::Ref<const Matrix>& result, Index rows, Index cols, bool constraint_rows) const;
+  void check(const char* call, const SparseRowMatrix& result, Index rows, Index cols) const;
+  std::string entry_name(Index entry) const;  // "link 2 Ixx", "auxiliary 3"
+  Objective& inner_;
+  SparseMatrix map_;
+  Vector offset_;
+  std::string plugin_;
 };
 
 }  // namespace cfw

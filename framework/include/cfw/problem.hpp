@@ -70,11 +70,33 @@ class Problem {
   // The same as a sparse matrix with a pattern fixed at the start point (PluginError if the
   // objective's pattern changes); dense objectives give every entry.
   SparseRowMatrix nonlinear_jacobian_sparse(const VectorRef& x) const;
-  Index nonlinear_jacobian_nonzeros() const { return jacobian_nonzeros_; }
+  Index nonlinear_jacobian_nonzeros() const;
   // That pattern (compressed rows: nonlinear_count() + 1 row starts, then the column indices),
   // for solvers that ask for the structure apart from the values.
-  const std::vector<int>& nonlinear_jacobian_row_starts() const { return jacobian_rows_; }
-  const std::vector<int>& nonlinear_jacobian_columns() const { return jacobian_columns_; }
+  const std::vector<int>& nonlinear_jacobian_row_starts() const;
+  const std::vector<int>& nonlinear_jacobian_columns() const;
+
+  // The lifted form, when the objective is a ComposedObjective (as in every optimize()): the
+  // variables [x; phi; auxiliaries] with the linear equalities phi = map x + offset, and the
+  // objective and its constraints as functions of v = [phi; auxiliaries] alone. Its Hessian has
+  // the size of v and its Jacobians the map's sparsity, however many variables the model has.
+  // prefers_lifted(): the model has more variables than phi, so the lifted form is the smaller
+  // one (then the x-space Jacobian pattern above is only built when asked for).
+  bool liftable() const { return composed_ != nullptr; }
+  bool prefers_lifted() const;
+  Index parameter_count() const;      // phi's size; 0 when not liftable
+  const SparseMatrix& map() const;    // parameter_count() x model_variable_count()
+  const Vector& offset() const;
+  Vector lift(const VectorRef& x) const;  // v at x = [model variables; auxiliaries]
+  double lifted_objective(const VectorRef& v) const;
+  Vector lifted_gradient(const VectorRef& v) const;
+  // Hessian of sigma * f + sum lambda_k c_k over v (dense, symmetric, (phi + auxiliaries)^2).
+  Matrix lifted_hessian(const VectorRef& v, double sigma, const VectorRef& nonlinear_multipliers) const;
+  Vector lifted_nonlinear(const VectorRef& v) const;
+  // Sparse over v, with a pattern fixed at lift(start()) (PluginError if it changes).
+  SparseRowMatrix lifted_jacobian_sparse(const VectorRef& v) const;
+  const std::vector<int>& lifted_jacobian_row_starts() const { return lifted_rows_; }
+  const std::vector<int>& lifted_jacobian_columns() const { return lifted_columns_; }
 
   // Largest violation of any bound or constraint at x (0 when feasible).
   double constraint_violation(const VectorRef& x) const;
@@ -107,8 +129,8 @@ class Problem {
   Matrix linear_;
   Vector linear_lower_, linear_upper_;
   Vector nonlinear_lower_, nonlinear_upper_;
-  Index jacobian_nonzeros_ = 0;
-  std::vector<int> jacobian_rows_, jacobian_columns_;  // the pattern fixed at the start point
+  mutable Index jacobian_nonzeros_ = 0;
+  mutable std::vector<int> jacobian_rows_, jacobian_columns_;  // the pattern fixed at the start point
   mutable EvaluationCounts counts_;
   // Appended after the members above, which solver plugins read through the inline accessors.
   std::string objective_plugin_;
@@ -119,12 +141,18 @@ class Problem {
   mutable bool time_limit_reached_ = false;
   mutable Vector best_x_;
   mutable double best_objective_ = 0, best_violation_ = 0;
+  const ComposedObjective* composed_ = nullptr;  // the objective, when it is one
+  mutable bool pattern_known_ = false;           // jacobian_rows_ and _columns_ are set
+  std::vector<int> lifted_rows_, lifted_columns_;  // the lifted Jacobian's pattern at lift(start_)
 
   template <class Body>
   auto evaluate(const char* call, Body&& body) const;
   void check_point(const VectorRef& x, const char* call) const;
   void check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const;
   void check_finite(const char* call, const SparseRowMatrix& jacobian) const;
+  void require_pattern() const;
+  void check_lifted_point(const VectorRef& v, const char* call) const;
+
   void keep_if_best(const VectorRef& x, double value) const;
   Vector constraint_values(const VectorRef& x) const;
 };

@@ -11,36 +11,41 @@
 
 namespace cfw {
 
+// The reactions as linear functions of the stacked inertial parameters phi (10 per link, the
+// order of types.hpp): every objective works in phi, whatever the model; the kernel composes the
+// model's map phi = map x + offset (ComposedObjective, cfw/objective.hpp), so that an objective's
+// matrices have the size of phi (10n + 1), not of the model's variables.
 class ReactionModel {
  public:
-  ReactionModel(const Regressor& regressor, const Parametrisation& parametrisation);
+  explicit ReactionModel(const Regressor& regressor);
 
   Index joint_count() const { return regressor_.joint_count(); }
   Index sample_count() const { return regressor_.sample_count(); }
   const Trajectory& trajectory() const { return regressor_.trajectory(); }
-  Index variable_count() const { return map_.cols() - 1; }
+  // The objective's variables: phi, 10 per link (an objective's auxiliary ones follow them).
+  Index variable_count() const { return regressor_.parameter_count(); }
   JointType joint_type(Index joint) const { return regressor_.joint_type(joint); }
 
-  // Mean over the duty cycle of the squared selected rows, as a quadratic form in y = [x; 1]:
-  //   sum_t w_t sum_{r in rows} (v_r(t))^2 = y^T G y, G of size (variables+1)^2, with w_t the
-  //   trajectory's sample_weights() (1/N each for one task).
+  // Mean over the duty cycle of the squared selected rows, as a quadratic form in y = [phi; 1]:
+  //   sum_t w_t sum_{r in rows} (v_r(t))^2 = y^T G y, G of size (10n+1)^2, with w_t the
+  //   trajectory's sample_weights() (1/N each for one task). The reactions are linear in phi: the
+  //   last row and column (the constant part) are zero.
   Matrix mean_square_gram(Index joint, const std::vector<Index>& rows) const;
 
-  // The selected rows at every sample as affine maps of x: result is (rows*N) x (variables+1),
-  // row k*N + t is rows[k] at sample t; the last column is the constant part.
+  // The selected rows at every sample as affine maps of phi: result is (rows*N) x (10n+1), row
+  // k*N + t is rows[k] at sample t; the last column is the constant part (zero).
   Matrix affine_rows(Index joint, const std::vector<Index>& rows) const;
-
-  // An orthonormal basis (variables x k) of the design directions that change no reaction row
-  // at any joint or sample: no objective built on the reactions can see them.
-  Matrix insensitive_directions() const;
 
  private:
   // Refuses (InputError) a request when an objective holding one such matrix per joint and
   // quantity would exceed the memory limit (memory.hpp).
   void require_terms_memory(double bytes_per_term, const std::string& what) const;
   const Regressor& regressor_;
-  Matrix map_;  // [map | offset]: 10n x (variables+1)
 };
+
+// An orthonormal basis (variables x k) of the design directions of `parametrisation` that change
+// no reaction row at any joint or sample: no objective built on the reactions can see them.
+Matrix insensitive_directions(const ReactionModel& reactions, const Parametrisation& parametrisation);
 
 }  // namespace cfw
 
@@ -59,9 +64,9 @@ struct Reduction {
 
 // Returns the reduction, or std::nullopt when the directions cannot be pinned without changing
 // the problem (finite variable bounds, or constraints that see them) or there are none.
-// `reactions` is the ReactionModel of `parametrisation`.
 std::optional<Reduction> pin_insensitive_directions(const Parametrisation& parametrisation,
                                                     const ReactionModel& reactions);
 Parametrisation reduce(const Parametrisation& parametrisation, const Reduction& reduction);
+
 
 }  // namespace cfw

@@ -70,7 +70,15 @@ struct SolverCapabilities {
   // reentrant runs one solve at a time; a reentrant one any number.
   bool reentrant = false;
   std::string shared_state;
+  // Solvers that keep dense O(n^2) matrices over the variables (SLSQP's quasi-Newton matrix,
+  // COBYLA's simplex) say so; the kernel refuses a problem of more than kDenseVariableLimit
+  // variables for them (exit 2), naming the solver and the limit.
+  bool dense = false;
 };
+
+// The most variables (model and auxiliary) a `dense` solver is given: 2000^2 doubles are 32 MB,
+// and their O(n^3) work per iteration already takes seconds there (README "Memory").
+inline constexpr Index kDenseVariableLimit = 2000;
 
 class Solver {
  public:

@@ -15,6 +15,7 @@ using Matrix3 = Eigen::Matrix3d;
 using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using SparseRowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major: a model's map, O(nnz) per product
 
 // Each link's ten inertial parameters, in this order, about the link frame L_i's origin
 // (O_{i+1} in standard DH) and in its axes: mass, first moment m*c (3), inertia tensor entries

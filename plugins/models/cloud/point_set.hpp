@@ -140,7 +140,7 @@ class PointSetModel : public Model {
     const double infinity = std::numeric_limits<double>::infinity();
 
     Parametrisation p;
-    p.map = Matrix::Zero(n * kLinkParameters, nx);
+    Matrix map = Matrix::Zero(n * kLinkParameters, nx);
     p.offset = Vector::Zero(n * kLinkParameters);
     p.lower = Vector::Constant(nx, nonnegative_ ? 0.0 : -infinity);
     p.upper = Vector::Constant(nx, infinity);
@@ -152,7 +152,7 @@ class PointSetModel : public Model {
       const Link& link = robot.links[i];
       const Index k = first_[i + 1] - first_[i];
       const Matrix a = parameter_matrix(positions_[i]);
-      p.map.block(i * kLinkParameters, first_[i], kLinkParameters, k) = a;
+      map.block(i * kLinkParameters, first_[i], kLinkParameters, k) = a;
       const LinkParameters phi = link_parameters(link.mass, link.com, link.inertia_com);
       const Fit fit = least_norm_fit(a, phi);
       if (!fit.exact())
@@ -172,6 +172,7 @@ class PointSetModel : public Model {
       p.linear.names.push_back(fmt::format("{} total mass", link.name));
       for (Index j = 0; j < k; ++j) p.variable_names.push_back(fmt::format("{}.m{}", link.name, j + 1));
     }
+    p.map = map.sparseView();
     return p;
   }
 

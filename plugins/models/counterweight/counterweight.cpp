@@ -59,7 +59,7 @@ class CounterweightModel final : public cfw::Model {
     const Index nx = first_[n];
 
     cfw::Parametrisation p;
-    p.map = Matrix::Zero(n * cfw::kLinkParameters, nx);
+    Matrix map = Matrix::Zero(n * cfw::kLinkParameters, nx);
     p.offset = robot.inertial_parameters();
     p.lower = Vector::Zero(nx);
     p.upper.resize(nx);
@@ -68,7 +68,7 @@ class CounterweightModel final : public cfw::Model {
     for (Index i = 0; i < n; ++i) {
       const Index k = first_[i + 1] - first_[i];
       const double budget = budget_[budget_.size() == 1 ? 0 : i];
-      p.map.block(i * cfw::kLinkParameters, first_[i], cfw::kLinkParameters, k) =
+      map.block(i * cfw::kLinkParameters, first_[i], cfw::kLinkParameters, k) =
           cfw::point_set::parameter_matrix(file_.links[i].points);
       p.upper.segment(first_[i], k).setConstant(budget);
       for (Index j = 0; j < k; ++j) p.variable_names.push_back(fmt::format("{}.w{}", robot.links[i].name, j + 1));
@@ -85,6 +85,7 @@ class CounterweightModel final : public cfw::Model {
       p.linear.upper[r] = budget_[budget_.size() == 1 ? 0 : i];
       p.linear.names.push_back(fmt::format("{} added mass budget", robot.links[i].name));
     }
+    p.map = map.sparseView();
     return p;
   }
 

@@ -54,7 +54,7 @@ class SevenPointModel final : public cfw::Model {
     const Index n = robot.joint_count();
     positions_.assign(n, {});
     cfw::Parametrisation p;
-    p.map = Matrix::Zero(n * cfw::kLinkParameters, n * kPoints);
+    Matrix map = Matrix::Zero(n * cfw::kLinkParameters, n * kPoints);
     p.offset = Vector::Zero(n * cfw::kLinkParameters);
     p.lower = Vector::Constant(n * kPoints, nonnegative_ ? 0.0 : -std::numeric_limits<double>::infinity());
     p.upper = Vector::Constant(n * kPoints, std::numeric_limits<double>::infinity());
@@ -67,7 +67,7 @@ class SevenPointModel final : public cfw::Model {
       const cfw::Link& link = robot.links[i];
       const auto parameters = cfw::link_parameters(link.mass, link.com, link.inertia_com);
       const Vector3 half = half_sides(link, cfw::inertia_about_origin(parameters));
-      auto block = p.map.block(i * cfw::kLinkParameters, i * kPoints, cfw::kLinkParameters, kPoints);
+      auto block = map.block(i * cfw::kLinkParameters, i * kPoints, cfw::kLinkParameters, kPoints);
       for (Index j = 0; j < kPoints; ++j) {
         const auto& s = kVertexSigns[j];
         positions_[i][j] = Vector3(s[0] * half.x(), s[1] * half.y(), s[2] * half.z());
@@ -90,6 +90,7 @@ class SevenPointModel final : public cfw::Model {
       p.linear.upper[i] = mass_max_factor_ * link.mass;
       p.linear.names.push_back(fmt::format("{} total mass (eq. 23b)", link.name));
     }
+    p.map = map.sparseView();
     return p;
   }
 

@@ -1,5 +1,6 @@
-// Ipopt (interior point, COIN-OR) as a cfw solver: a TNLP over cfw::Problem with dense Jacobian
-// and, when the objective provides one, the exact dense Hessian of the Lagrangian.
+// Ipopt (interior point, COIN-OR) as a cfw solver: a TNLP over cfw::Problem, in the model's
+// variables (dense linear rows and Hessian) or lifted (the inertial parameters as variables too:
+// sparse, for models with many variables), with the exact Hessian when the objective has one.
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
 #include <cfw/plugin.hpp>
@@ -248,7 +249,7 @@ class ProblemAdapter : public Ipopt::TNLP {
   const cfw::Vector& solution() const { return solution_; }
   std::vector<cfw::IterationRecord>& history() { return history_; }
 
- private:
+ protected:
   // Nothing may unwind through Ipopt: the first exception of an evaluation is kept (rethrown by
   // solve() once Ipopt returns) and this and every later evaluation report failure, so that
   // Ipopt gives up (intermediate_callback stops it at the next iteration at the latest).
@@ -283,6 +284,170 @@ class ProblemAdapter : public Ipopt::TNLP {
   std::vector<cfw::IterationRecord> history_;
 };
 
+// The lifted form (cfw::Problem::lifted_objective ...): variables w = [x; phi; auxiliaries], the
+// model's linear rows, the equalities phi - map x = offset, then the objective's rows over
+// v = [phi; auxiliaries]. The Hessian lives in the v block alone and every Jacobian keeps the
+// sparsity of the map, so a model with 10^5 variables costs O(map's non-zeros) per iteration.
+class LiftedAdapter : public ProblemAdapter {
+ public:
+  LiftedAdapter(const cfw::Problem& problem, double lower_infinity, double upper_infinity)
+      : ProblemAdapter(problem, lower_infinity, upper_infinity),
+        nx_(problem.model_variable_count()),
+        np_(problem.parameter_count()),
+        na_(problem.variable_count() - problem.model_variable_count()),
+        linear_(problem.linear_matrix().sparseView()),
+        map_(problem.map()) {
+    linear_.makeCompressed();
+  }
+
+  bool get_nlp_info(IpoptIndex& n, IpoptIndex& m, IpoptIndex& nnz_jac_g, IpoptIndex& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<IpoptIndex>(nx_ + np_ + na_);
+    m = static_cast<IpoptIndex>(linear_.rows() + np_ + nonlinear_rows());
+    nnz_jac_g = static_cast<IpoptIndex>(linear_.nonZeros() + map_.nonZeros() + np_ +
+                                        static_cast<cfw::Index>(problem_.lifted_jacobian_columns().size()));
+    const cfw::Index v = np_ + na_;
+    nnz_h_lag = problem_.has_hessian() ? static_cast<IpoptIndex>(v * (v + 1) / 2) : 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(IpoptIndex /*n*/, Number* x_l, Number* x_u, IpoptIndex /*m*/, Number* g_l,
+                       Number* g_u) override {
+    for (cfw::Index i = 0; i < nx_ + np_ + na_; ++i) {
+      const cfw::Index k = i < nx_ ? i : i - np_;  // the Problem's index of x or an auxiliary
+      const bool phi = i >= nx_ && i < nx_ + np_;
+      x_l[i] = phi ? lower_infinity_ : lower_side(problem_.lower()[k]);
+      x_u[i] = phi ? upper_infinity_ : upper_side(problem_.upper()[k]);
+    }
+    const cfw::Index linear = linear_.rows();
+    for (cfw::Index r = 0; r < linear; ++r) {
+      g_l[r] = lower_side(problem_.linear_lower()[r]);
+      g_u[r] = upper_side(problem_.linear_upper()[r]);
+    }
+    for (cfw::Index r = 0; r < np_; ++r) g_l[linear + r] = g_u[linear + r] = problem_.offset()[r];
+    for (IpoptIndex r = 0; r < nonlinear_rows(); ++r) {
+      g_l[linear + np_ + r] = lower_side(problem_.nonlinear_lower()[r]);
+      g_u[linear + np_ + r] = upper_side(problem_.nonlinear_upper()[r]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(IpoptIndex n, bool init_x, Number* x, bool init_z, Number* /*z_L*/,
+                          Number* /*z_U*/, IpoptIndex /*m*/, bool init_lambda,
+                          Number* /*lambda*/) override {
+    if (init_z || init_lambda) return false;
+    if (init_x) {
+      Eigen::Map<cfw::Vector> w(x, n);
+      w.head(nx_) = problem_.start().head(nx_);
+      w.tail(np_ + na_) = problem_.lift(problem_.start());
+    }
+    return true;
+  }
+
+  bool eval_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    return guarded([&] { obj_value = problem_.lifted_objective(lifted(x, n)); });
+  }
+
+  bool eval_grad_f(IpoptIndex n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    return guarded([&] {
+      Eigen::Map<cfw::Vector> g(grad_f, n);
+      g.head(nx_).setZero();
+      g.tail(np_ + na_) = problem_.lifted_gradient(lifted(x, n));
+    });
+  }
+
+  bool eval_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex m, Number* g) override {
+    return guarded([&] {
+      const Eigen::Map<const cfw::Vector> w(x, n);
+      Eigen::Map<cfw::Vector> values(g, m);
+      const cfw::Index linear = linear_.rows();
+      cfw::Vector problem_x(nx_ + na_);  // the Problem's variables: x and the auxiliaries
+      problem_x << w.head(nx_), w.tail(na_);
+      values.head(linear) = linear_ * problem_x;
+      values.segment(linear, np_) = w.segment(nx_, np_) - map_ * w.head(nx_);
+      if (nonlinear_rows() > 0) values.tail(nonlinear_rows()) = problem_.lifted_nonlinear(lifted(x, n));
+    });
+  }
+
+  bool eval_jac_g(IpoptIndex n, const Number* x, bool /*new_x*/, IpoptIndex /*m*/, IpoptIndex /*nele_jac*/,
+                  IpoptIndex* iRow, IpoptIndex* jCol, Number* values) override {
+    return guarded([&] { lifted_jacobian(n, x, iRow, jCol, values); });
+  }
+
+  bool eval_h(IpoptIndex n, const Number* x, bool /*new_x*/, Number obj_factor, IpoptIndex /*m*/,
+              const Number* lambda, bool /*new_lambda*/, IpoptIndex /*nele_hess*/, IpoptIndex* iRow,
+              IpoptIndex* jCol, Number* values) override {
+    if (!problem_.has_hessian()) return false;
+    const cfw::Index v = np_ + na_;
+    if (values == nullptr) {  // the v block's lower triangle, row by row
+      for (cfw::Index r = 0, k = 0; r < v; ++r)
+        for (cfw::Index c = 0; c <= r; ++c, ++k) {
+          iRow[k] = static_cast<IpoptIndex>(nx_ + r);
+          jCol[k] = static_cast<IpoptIndex>(nx_ + c);
+        }
+      return true;
+    }
+    return guarded([&] {
+      const Eigen::Map<const cfw::Vector> multipliers(lambda + linear_.rows() + np_, nonlinear_rows());
+      const cfw::Matrix hessian = problem_.lifted_hessian(lifted(x, n), obj_factor, multipliers);
+      for (cfw::Index r = 0, k = 0; r < v; ++r)
+        for (cfw::Index c = 0; c <= r; ++c, ++k) values[k] = hessian(r, c);
+    });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, IpoptIndex n, const Number* x, const Number* /*z_L*/,
+                         const Number* /*z_U*/, IpoptIndex /*m*/, const Number* /*g*/, const Number* /*lambda*/,
+                         Number /*obj_value*/, const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    const Eigen::Map<const cfw::Vector> w(x, n);
+    solution_.resize(nx_ + na_);
+    solution_ << w.head(nx_), w.tail(na_);  // the Problem's variables; phi follows from x
+    finalized_ = true;
+  }
+
+ private:
+  Eigen::Map<const cfw::Vector> lifted(const Number* x, IpoptIndex n) const {
+    return Eigen::Map<const cfw::Vector>(x + nx_, n - nx_);
+  }
+
+  // Rows: the model's linear rows (their non-zeros), the lifting rows (-map, then the identity on
+  // phi, column by column of the map), the objective's rows in its pattern over v.
+  void lifted_jacobian(IpoptIndex n, const Number* x, IpoptIndex* iRow, IpoptIndex* jCol, Number* values) {
+    const cfw::Index linear = linear_.rows();
+    cfw::Index k = 0;
+    const auto entry = [&](cfw::Index row, cfw::Index column, double value) {
+      if (values == nullptr) {
+        iRow[k] = static_cast<IpoptIndex>(row);
+        jCol[k] = static_cast<IpoptIndex>(column);
+      } else {
+        values[k] = value;
+      }
+      ++k;
+    };
+    for (cfw::Index r = 0; r < linear; ++r)
+      for (cfw::SparseRowMatrix::InnerIterator it(linear_, r); it; ++it)
+        entry(r, it.col() < nx_ ? it.col() : it.col() + np_, it.value());
+    for (cfw::Index c = 0; c < map_.outerSize(); ++c)
+      for (cfw::SparseMatrix::InnerIterator it(map_, c); it; ++it) entry(linear + it.row(), c, -it.value());
+    for (cfw::Index r = 0; r < np_; ++r) entry(linear + r, nx_ + r, 1.0);
+    if (nonlinear_rows() == 0) return;
+    if (values == nullptr) {
+      const std::vector<int>& starts = problem_.lifted_jacobian_row_starts();
+      const std::vector<int>& columns = problem_.lifted_jacobian_columns();
+      for (IpoptIndex r = 0; r < nonlinear_rows(); ++r)
+        for (int e = starts[r]; e < starts[r + 1]; ++e) entry(linear + np_ + r, nx_ + columns[e], 0);
+      return;
+    }
+    const cfw::SparseRowMatrix jacobian = problem_.lifted_jacobian_sparse(lifted(x, n));
+    std::copy(jacobian.valuePtr(), jacobian.valuePtr() + jacobian.nonZeros(), values + k);
+  }
+
+  const cfw::Index nx_, np_, na_;
+  cfw::SparseRowMatrix linear_;  // the model's rows over the Problem's variables (x, auxiliaries)
+  const cfw::SparseMatrix& map_;
+};
+
 }  // namespace
 
 class IpoptSolver : public cfw::Solver {
@@ -308,7 +473,12 @@ class IpoptSolver : public cfw::Solver {
              {"bound_push", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (absolute)", {},
               cfw::above(0)},
              {"bound_frac", OptionType::real, "1e-6", "how far Ipopt moves the start inside its bounds (relative)", {},
-              cfw::above(0, 0.5)}},
+              cfw::above(0, 0.5)},
+             {"formulation", OptionType::choice, "auto",
+              "lifted: the inertial parameters phi as variables with phi = map x + offset as equalities (Hessian "
+              "over phi only, sparse Jacobians: for models with many variables); variables: the model's variables "
+              "only (dense Hessian over them); auto: lifted when the model has more variables than phi",
+              {"auto", "lifted", "variables"}}},
             "ipopt",
             // Ipopt's pass-through options that name files: it truncates output_file when it starts.
             {{"output_file", cfw::FileRole::output}, {"option_file_name", cfw::FileRole::input}}};
@@ -321,7 +491,9 @@ class IpoptSolver : public cfw::Solver {
     application_->RethrowNonIpoptException(true);
     application_->Jnlst()->AddJournal(Ipopt::GetRawPtr(errors_));
     set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
-    for (const auto& spec : info().options) set(spec.name, options.text(spec.name), spec.name);
+    formulation_ = options.text("formulation");
+    for (const auto& spec : info().options)
+      if (spec.name != "formulation") set(spec.name, options.text(spec.name), spec.name);
     std::string option_file;
     for (const auto& [name, value] : options.native()) {
       const std::string key = "ipopt." + name;
@@ -383,7 +555,12 @@ class IpoptSolver : public cfw::Solver {
     Number lower_infinity = -1e19, upper_infinity = 1e19;
     application_->Options()->GetNumericValue("nlp_lower_bound_inf", lower_infinity, "");
     application_->Options()->GetNumericValue("nlp_upper_bound_inf", upper_infinity, "");
-    auto* adapter = new ProblemAdapter(problem, lower_infinity, upper_infinity);
+    if (formulation_ == "lifted" && !problem.liftable())
+      throw cfw::OptionError(kOwner + ": formulation=lifted needs an objective composed with a model's map (cfw run "
+                                      "gives one; --evaluation direct does not)");
+    const bool lifted = formulation_ == "lifted" || (formulation_ == "auto" && problem.prefers_lifted());
+    auto* adapter = lifted ? new LiftedAdapter(problem, lower_infinity, upper_infinity)
+                           : new ProblemAdapter(problem, lower_infinity, upper_infinity);
     const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
 
     try {
@@ -518,6 +695,7 @@ class IpoptSolver : public cfw::Solver {
   Ipopt::SmartPtr<ErrorJournal> errors_ = new ErrorJournal();
   std::vector<std::pair<std::string, std::string>> native_;  // the ipopt.* options given, as written
   bool hessian_approximation_given_ = false;
+  std::string formulation_;  // auto, lifted or variables (the formulation option)
 };
 
 CFW_EXPORT_SOLVER(IpoptSolver)

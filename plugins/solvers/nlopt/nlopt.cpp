@@ -290,6 +290,10 @@ class NloptSolver : public cfw::Solver {
     can.equalities = algorithm_.equalities;
     can.uses_gradient = algorithm_.algorithm != nlopt::LN_COBYLA;
     can.reentrant = true;  // an nlopt_opt holds all of a solve's state
+    // SLSQP's quasi-Newton matrix and COBYLA's simplex are dense in the variables; MMA and CCSAQ
+    // (and L-BFGS under AUGLAG) keep vectors.
+    const auto dense = [](nlopt::algorithm a) { return a == nlopt::LD_SLSQP || a == nlopt::LN_COBYLA; };
+    can.dense = dense(algorithm_.algorithm) || (algorithm_.algorithm == nlopt::AUGLAG && dense(local_algorithm_.algorithm));
     can.hint = std::string("algorithm=") + algorithm_.name + " takes no equality constraints: use slsqp, cobyla or auglag";
     return can;
   }
