@@ -488,7 +488,7 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
   double kkt = 0;
   for (Index i = 0; i < m; ++i) {
     const char side = active.at_bound[static_cast<std::size_t>(i)];
-    kkt = std::max(kkt, side == 0 ? std::abs(equality[i]) : std::max(0.0, -side * equality[i]));
+    kkt = std::max(kkt, side == 0 ? std::abs(equality[i]) : std::max(0.0, side * equality[i]));
   }
   point.stationarity = kkt / relative_to;
   for (Index i = 0; i < m; ++i) {
