@@ -88,7 +88,7 @@ TEST_CASE("rms: the start point gives the original robot's z") {
   Setup s = make(default_robot(), {}, 1001);
   s.trajectory = default_trajectory(6);
   s.regressor = std::make_unique<Regressor>(s.robot, s.trajectory);
-  s.objective = test::composed(s.objective, *s.regressor, s.parametrisation);
+  s.objective = test::composed(PluginRegistry().create_objective("rms", {}), *s.regressor, s.parametrisation);
   const RmsTable rms = rms_table(reaction_history(s.robot, s.trajectory));
   CHECK(s.objective->value(s.parametrisation.start) == doctest::Approx(0.5 * (rms.force.sum() + rms.moment.sum())).epsilon(1e-12));
 }
