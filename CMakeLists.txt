@@ -12,6 +12,14 @@ endif()
 option(CFW_BUILD_TESTS "Build the doctest suite" ON)
 option(CFW_BUILD_BENCH "Build the benchmark program" ON)
 option(CFW_SANITIZE "Build everything (libcfw, plugins, cli, tests) with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CFW_CCACHE "Compile through ccache when it is installed" ON)
+find_program(CFW_CCACHE_PROGRAM ccache)
+if(CFW_CCACHE AND CFW_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  # Paths relative to the source tree, so that every clone (a CI checkout included) shares one cache.
+  set(cfw_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=true ${CFW_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${cfw_ccache})
+  set(CMAKE_C_COMPILER_LAUNCHER ${cfw_ccache})
+endif()
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/cfw, lib/libcfw.so, lib/cfw/plugins/*.so
@@ -38,6 +46,7 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # URDF import: urdfdom parses, TinyXML (urdfdom's own XML library) gives line numbers and writes back.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)  # mesh files of link geometry (STL, OBJ, DAE)
 # MJCF import: MuJoCo's own compiler (Debian libmujoco-dev; its CMake package names a missing
 # libqhull_r include directory, so the header and library are found directly).
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)

@@ -1,5 +1,6 @@
 // cfw: reaction wrenches of serial manipulators and the mass redistribution that minimises them.
 #include "bench.hpp"
+#include "density_output.hpp"
 #include "plugin_options.hpp"
 #include "outputs.hpp"
 #include "number_checks.hpp"
@@ -10,6 +11,7 @@
 #include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/io.hpp>
+#include <cfw/mjcf.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/urdf.hpp>
 #include <cfw/registry.hpp>
@@ -40,12 +42,15 @@ enum ExitCode : int {
 constexpr double kWatchdogGrace = 2.0;
 
 struct InputOptions {
-  std::string robot, trajectory, output, csv_directory, urdf_output;
+  std::string robot, trajectory, output, csv_directory, urdf_output, mjcf_output;
   std::vector<std::string> plugin_path;
   bool allow_untrusted_plugins = false;
   cfw::ChainSelection chain;       // --base, --tip, --fixed-base (and --lock, parsed from `locks`)
   std::vector<std::string> locks;  // --lock JOINT=VALUE
   bool strict_limits = false;
+  std::string density_directory;   // cfw run --density-out DIR
+  std::string geometry = "collision";      // --geometry collision|visual|none
+  std::vector<std::string> package_paths;  // --package-path NAME=DIR
 };
 
 // --plot DIR [--plot-format F] [--plot-size WxH] on run and analyze; cfw plot has the same as
@@ -89,6 +94,9 @@ void add_input_options(CLI::App& command, InputOptions& input) {
   command.add_option("--urdf-out", input.urdf_output,
                      "write the design (run: optimized; analyze: as given) as URDF to this file")
       ->check(cfw::outputs::non_empty_path());
+  command.add_option("--mjcf-out", input.mjcf_output,
+                     "write the design (run: optimized; analyze: as given) as MJCF (MuJoCo XML) to this file")
+      ->check(cfw::outputs::non_empty_path());
   command.add_option("--output", input.output, "write the result as JSON to this file")
       ->check(cfw::outputs::non_empty_path());
   command.add_option("--csv", input.csv_directory, "write per-sample reactions as CSV into this directory")
@@ -100,6 +108,10 @@ void add_input_options(CLI::App& command, InputOptions& input) {
                      "JOINT=VALUE (rad or m): hold a joint off the chain there (repeatable; default 0 clamped into its "
                      "limits)");
   command.add_flag("--fixed-base", input.chain.fixed_base, "weld floating and planar joints at their origin");
+  command.add_option("--geometry", input.geometry,
+                     "URDF elements giving each link's geometry: collision (default), visual or none");
+  command.add_option("--package-path", input.package_paths,
+                     "NAME=DIR: package://NAME/... mesh URIs are DIR/... (repeatable; also CFW_PACKAGE_PATH)");
   command.add_flag("--strict-limits", input.strict_limits,
                    "a trajectory outside a joint's position or velocity limit is an error, not a warning");
 }
@@ -120,7 +132,10 @@ cfw::Robot load_robot(const InputOptions& input) {
   if (input.robot.empty() && !chain.empty())
     throw cfw::InputError("--base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF --robot; the "
                           "default robot is one chain already");
-  cfw::Robot robot = input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot, chain);
+  cfw::GeometryOptions geometry;
+  geometry.elements = cfw::geometry_elements(input.geometry);
+  for (const std::string& path : input.package_paths) geometry.package_paths.push_back(cfw::parse_assignment(path, "--package-path"));
+  cfw::Robot robot = input.robot.empty() ? cfw::default_robot() : cfw::load_robot(input.robot, chain, geometry);
   for (const std::string& warning : robot.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   return robot;
 }
@@ -161,6 +176,7 @@ void declare_outputs(cfw::OutputTransaction& outputs, const InputOptions& input,
                      const std::optional<cfw::plot::Options>& figures, const std::vector<std::string>& csv_names) {
   if (!input.output.empty()) outputs.add_output(input.output, "--output");
   if (!input.urdf_output.empty()) outputs.add_output(input.urdf_output, "--urdf-out");
+  if (!input.mjcf_output.empty()) outputs.add_output(input.mjcf_output, "--mjcf-out");
   if (!input.csv_directory.empty())
     for (const std::string& name : csv_names) outputs.add_output(csv_path(input.csv_directory, name), "--csv", true);
   if (figures) cfw::plot::declare_figures(outputs, *figures, cfw::plot::kReactionFigures, "--plot");
@@ -175,6 +191,29 @@ void declare_plugin_files(cfw::OutputTransaction& outputs, const cfw::PluginRegi
                            request.objective_options, "objective " + request.objective);
   outputs.add_plugin_files(registry.find(cfw::PluginKind::solver, request.solver).info, request.solver_options,
                            "solver " + request.solver);
+}
+
+// --density-out DIR: a .vti per link, and with --plot a figure per link in the figure directory.
+void declare_density_outputs(cfw::OutputTransaction& outputs, const InputOptions& input,
+                             const std::optional<cfw::plot::Options>& figures, const cfw::Robot& robot) {
+  if (input.density_directory.empty()) return;
+  for (const std::string& path : cfw::density_output::field_paths(input.density_directory, robot))
+    outputs.add_output(path, "--density-out", true);
+  if (figures) cfw::plot::declare_figures(outputs, *figures, cfw::density_output::figure_stems(robot), "--plot");
+}
+
+// The density figures, drawn before anything is written; an error when the model has no field.
+std::optional<cfw::plot::Figures> density_outputs(const InputOptions& input,
+                                                  const std::optional<cfw::plot::Options>& figures,
+                                                  const cfw::OptimizationRequest& request,
+                                                  const cfw::OptimizationResult& result) {
+  if (input.density_directory.empty()) return std::nullopt;
+  for (const cfw::LinkDesign& link : result.links)
+    if (!link.density)
+      throw cfw::InputError(fmt::format("--density-out: model {} gives no density field (the density model does)",
+                                        request.model));
+  if (!figures) return std::nullopt;
+  return cfw::plot::Figures(cfw::density_output::drawing(request.robot, result), *figures);
 }
 
 // What cfw run shows on the terminal while the solver works (--quiet, --verbose).
@@ -230,6 +269,7 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
   cfw::OutputTransaction outputs;
   declare_plugin_files(outputs, registry, request);
   declare_outputs(outputs, input, figure_request, {"original.csv", "optimized.csv"});
+  declare_density_outputs(outputs, input, figure_request, request.robot);
   outputs.prepare();
 
   std::optional<cfw::Watchdog> watchdog;  // disarmed before any output is written
@@ -258,11 +298,13 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
     data.series.push_back(cfw::plot::series("optimized", result.optimized_history, result.moment_mode));
     figures.emplace(data, *figure_request);
   }
+  const std::optional<cfw::plot::Figures> density_figures = density_outputs(input, figure_request, request, result);
   cfw::outputs::write_then_report(
       outputs,
       [&] {
         if (!input.output.empty()) outputs.write(input.output, cfw::report::run_json(request, result));
         if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(result.optimized_robot));
+        if (!input.mjcf_output.empty()) outputs.write(input.mjcf_output, cfw::to_mjcf(result.optimized_robot));
         if (!input.csv_directory.empty()) {
           outputs.write(csv_path(input.csv_directory, "original.csv"),
                         cfw::report::reactions_csv(request.robot, request.trajectory, result.original_history));
@@ -270,9 +312,15 @@ int run_command(const InputOptions& input, const PlotOptions& plot, const Displa
                         cfw::report::reactions_csv(result.optimized_robot, request.trajectory, result.optimized_history));
         }
         if (figures) figures->write_to(outputs);
+        if (!input.density_directory.empty()) {
+          const std::vector<std::string> paths = cfw::density_output::field_paths(input.density_directory, request.robot);
+          for (std::size_t i = 0; i < paths.size(); ++i) outputs.write(paths[i], cfw::density_output::vti(*result.links[i].density));
+        }
+        if (density_figures) density_figures->write_to(outputs);
       },
       cfw::report::run_text(request, result));
   if (figures) std::fputs(figures->summary().c_str(), stdout);
+  if (density_figures) std::fputs(density_figures->summary().c_str(), stdout);
   return exit_success;
 }
 
@@ -296,6 +344,7 @@ int analyze_command(const InputOptions& input, const PlotOptions& plot) {
       [&] {
         if (!input.output.empty()) outputs.write(input.output, cfw::report::analysis_json(robot, trajectory, rms));
         if (!input.urdf_output.empty()) outputs.write(input.urdf_output, cfw::to_urdf(robot));
+        if (!input.mjcf_output.empty()) outputs.write(input.mjcf_output, cfw::to_mjcf(robot));
         if (!input.csv_directory.empty())
           outputs.write(csv_path(input.csv_directory, "reactions.csv"),
                         cfw::report::reactions_csv(robot, trajectory, history));
@@ -350,7 +399,7 @@ int describe_command(const std::string& name, const std::vector<std::string>& pl
 }
 
 // Only cfw bench divides its work over MPI ranks: any other command under mpirun -np N would run
-// N times over, N processes writing the same outputs. Refused on every rank (README.md, "MPI").
+// N times over, N processes writing the same outputs. Refused on every rank (docs/bench.md, "MPI").
 void refuse_mpi_launch(const std::string& command) {
   const int processes = cfw::bench::mpi_processes();
   if (processes > 1)
@@ -380,6 +429,9 @@ int help_command(const CLI::App& app, const std::string& command) {
 
 int main(int argc, char** argv) {
   cfw::handle_termination_signals();  // before any thread starts
+  // Whole lines on stdout before each message on stderr, in a pipe as at a terminal (a report longer
+  // than stdio's buffer was otherwise cut by the error line that follows it).
+  std::setvbuf(stdout, nullptr, _IOLBF, BUFSIZ);
   CLI::App app{"cfw: joint reaction forces of serial manipulators, and link mass designs that minimise them"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cfw 0.1.0");
@@ -402,13 +454,17 @@ int main(int argc, char** argv) {
   run->add_option("--solver-opt", solver_options, "solver option key=value (repeatable)");
   run->add_option("--evaluation", evaluation,
                   "regressor (default) or direct: Newton-Euler over all samples at every evaluation, "
-                  "finite-difference gradients (rms only; for comparison, see README Performance)")
+                  "finite-difference gradients (rms only; for comparison, see docs/performance.md)")
       ->check(CLI::IsMember({"regressor", "direct"}));
   run->add_option("--time-limit", time_limit,
                   "wall-clock seconds for the optimisation, > 0 (inf or >= 1e9: no limit); then the best point is "
                   "reported (exit 4), and a plugin call still running 2 s later ends cfw (exit 3)")
       ->check(cfw::cli::positive_number);
   add_plot_options(*run, run_plot);
+  run->add_option("--density-out", run_input.density_directory,
+                  "a density model's field per link as VTK image data (DIR/LINK.vti, ParaView); with --plot also a "
+                  "figure per link (density_LINK)")
+      ->check(cfw::outputs::non_empty_path());
   Display run_display;
   CLI::Option* quiet = run->add_flag("--quiet", run_display.quiet, "no progress line on the terminal while solving");
   run->add_flag("--verbose", run_display.verbose,

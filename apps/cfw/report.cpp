@@ -3,6 +3,7 @@
 #include <cfw/error.hpp>
 #include "outputs.hpp"
 
+#include <cfw/geometry.hpp>
 #include <cfw/plugin.hpp>
 
 #include <fmt/format.h>
@@ -162,16 +163,55 @@ json rms_json(const RmsTable& rms, MomentMode mode) {
 // The start line of the report, when the solver could not start from the robot as given.
 std::string start_text(const OptimizationResult& result) {
   if (result.start.original_in_design_space) return "";
-  return fmt::format("start       the robot as given is not a design of this model (its bounds or limits exclude "
-                     "it): the solver starts\n            from the nearest feasible design, relative inertial-parameter "
-                     "distance per link {:.4g};\n            objective there {:.4f} (the original's {:.4f})\n",
-                     fmt::join(result.start.link_distance, " "), result.start.objective, result.original_objective);
+  const std::string from = result.start.model_start
+                               ? "the model's start point"
+                               : "the nearest feasible design (its bounds or limits exclude the original)";
+  return fmt::format("start       the robot as given is not a design of this model: the solver starts from {};\n"
+                     "            per link, relative inertial-parameter distance {:.4g},\n"
+                     "            COM offset {:.4g} m, relative inertia (about the COM) difference {:.4g};\n"
+                     "            objective there {:.4f} (the original's {:.4f})\n",
+                     from, fmt::join(result.start.link_distance, " "), fmt::join(result.start.com_offset, " "),
+                     fmt::join(result.start.inertia_difference, " "), result.start.objective,
+                     result.original_objective);
 }
 
 json start_json(const OptimizationResult& result) {
   return {{"original_in_design_space", result.start.original_in_design_space},
+          {"model_start", result.start.model_start},
           {"link_distance", result.start.link_distance},
+          {"com_offset", result.start.com_offset},
+          {"inertia_difference", result.start.inertia_difference},
           {"objective", result.start.objective}};
+}
+
+// The density table of a density model's design (empty for other models).
+std::string density_text(const Robot& robot, const OptimizationResult& result) {
+  std::string out;
+  for (Index i = 0; i < robot.joint_count(); ++i) {
+    const std::optional<DensityField>& field = result.links[i].density;
+    if (!field) continue;
+    if (out.empty())
+      out = fmt::format("\nDensity field per link (voxels are solid cubes; filled: density above 1e-3 of {})\n"
+                        "{:>10} {:>10} {:>9} {:>8} {:>8} {:>12} {:>10} {:>10}\n",
+                        field->density_max > 0 ? "rho_max" : "the densest voxel", "link", "region", "voxel m",
+                        "voxels", "filled", "max kg/m^3", "field kg", "kept kg");
+    out += fmt::format("{:>10} {:>10} {:>9.4g} {:>8} {:>7.1f}% {:>12.6g} {:>10.6g} {:>10.6g}\n", robot.links[i].name,
+                       field->region, field->voxel_size, field->voxel_count(), 100 * field->filled_share(),
+                       field->voxel_count() > 0 ? field->density.maxCoeff() : 0.0, field->field_mass(),
+                       field->kept_mass);
+  }
+  return out;
+}
+
+json density_json(const DensityField& field) {
+  return {{"region", field.region},
+          {"voxel_size", field.voxel_size},
+          {"voxel_count", field.voxel_count()},
+          {"filled_share", field.filled_share()},
+          {"density_max", field.density_max},
+          {"field_mass", field.field_mass()},
+          {"kept_mass", field.kept_mass},
+          {"largest_density", field.voxel_count() > 0 ? field.density.maxCoeff() : 0.0}};
 }
 
 }  // namespace
@@ -185,10 +225,10 @@ std::string not_converged_text(const OptimizationRequest& request, const Optimiz
                                             result.start.objective)
                               : fmt::format("the certificate does not certify it (gap {:.1e}, tolerance {:.0e})",
                                             result.certificate.gap, kCertifiedGap);
-  // Ipopt (exact Hessians) certifies most often in tests/test_sweep.cpp; where even its point
+  // Ipopt (exact Hessians) certifies most often in tests/crosscheck_sweep.cpp; where even its point
   // is not certified the bound may be the weak side.
   const std::string hint = request.solver == "ipopt"
-                               ? "a tighter tol does not help here; see README, Certificates, for the known cases "
+                               ? "a tighter tol does not help here; see docs/design.md, Certificates, for the known cases "
                                  "(e.g. max at 1001 samples certifies at 201)"
                                : "try --solver ipopt, whose optima certify most often";
   return fmt::format("solver {} reported {} ({}) but cfw does not accept it: {} ({}); {}", request.solver,
@@ -232,6 +272,7 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
                        cell(p.com.x()), cell(p.com.y()), cell(p.com.z()), cell(I(0, 0)), cell(I(1, 1)), cell(I(2, 2)),
                        cell(I(0, 1)), cell(I(1, 2)), cell(I(0, 2)));
   }
+  out += density_text(robot, result);
   out += fmt::format("\nSet-up (regressor, model, objective): {:.4f} s\n", result.setup_seconds);
   out += "Solver\n" + result.summary.full();
   out += "Certificate\n  " + result.certificate.describe() + "\n";
@@ -267,10 +308,12 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
                      {"inertia_com", to_json(link.properties.inertia_com)},
                      {"point_masses", points},
                      {"realizable", link.realizability.realizable()},
+                     {"degenerate", link.realizability.degenerate()},
                      {"inertia_positive_definite", link.realizability.inertia_positive_definite},
                      {"triangle_inequality", link.realizability.triangle_inequality},
                      {"pseudo_inertia_psd", link.realizability.pseudo_inertia_psd},
                      {"principal_moments", to_json(Vector(link.realizability.principal_moments))}});
+    if (link.density) links.back()["density"] = density_json(*link.density);
   }
   json history = json::array();
   for (const auto& record : result.summary.history)
@@ -306,10 +349,87 @@ std::string run_json(const OptimizationRequest& request, const OptimizationResul
         {"history", history}}},
       {"certificate", certificate_json(result.certificate)},
       {"plugins", plugins_json(result.plugins)},
-      // The only fields that differ between two runs of the same command (README "Determinism").
+      // The only fields that differ between two runs of the same command (docs/commands.md, "Determinism").
       {"timings", {{"setup_seconds", result.setup_seconds}, {"solve_seconds", s.seconds}}},
   };
   return outputs::json_text(document);
+}
+
+// ---- Link geometry (issue 13): shapes, volume, bounds, and whether the stated inertia fits ----
+
+// The union's volume: exact for one shape that has one, else counted on voxels of 1/100 of the
+// longest side of the bounding box (`voxel` says which; 0: exact).
+struct GeometryVolume {
+  double volume = 0, voxel = 0;
+};
+GeometryVolume geometry_volume(const LinkGeometry& geometry, const std::string& link) {
+  if (geometry.shapes.size() == 1 && std::isfinite(geometry.shapes[0].volume())) return {geometry.shapes[0].volume(), 0};
+  const double voxel = geometry.bounds().sizes().maxCoeff() / 100;
+  return {voxelize(geometry, voxel, fmt::format("link '{}'", link)).volume(), voxel};
+}
+
+InertiaFit link_fit(const Link& link) {
+  return check_inertia_fit(link.geometry, link_parameters(link.mass, link.com, link.inertia_com));
+}
+
+bool any_geometry(const Robot& robot) {
+  return std::any_of(robot.links.begin(), robot.links.end(), [](const Link& link) { return !link.geometry.empty(); });
+}
+
+std::string geometry_text(const Robot& robot) {
+  if (!any_geometry(robot)) return "";
+  std::string out = "\nLink geometry (in each link frame) and whether the stated inertia can come from non-negative "
+                    "mass inside it\n";
+  for (const Link& link : robot.links) {
+    if (link.geometry.empty()) {
+      out += fmt::format("  {}: no geometry\n", printable(link.name));
+      continue;
+    }
+    const GeometryVolume volume = geometry_volume(link.geometry, link.name);
+    const Eigen::AlignedBox3d box = link.geometry.bounds();
+    out += fmt::format("  {}: {} shape{} ({}), volume {}{:.4g} m^3, bounds [{:.4g} {:.4g} {:.4g}] .. [{:.4g} {:.4g} "
+                       "{:.4g}] m: inertia {}\n",
+                       printable(link.name), link.geometry.shapes.size(), link.geometry.shapes.size() == 1 ? "" : "s",
+                       link.geometry.origin, volume.voxel > 0 ? "about " : "", volume.volume, box.min().x(),
+                       box.min().y(), box.min().z(), box.max().x(), box.max().y(), box.max().z(),
+                       link_fit(link).describe());
+    for (const Shape& shape : link.geometry.shapes) out += "      " + printable(shape.describe()) + "\n";
+  }
+  return out;
+}
+
+json geometry_json(const Robot& robot) {
+  json links = json::array();
+  for (const Link& link : robot.links) {
+    if (link.geometry.empty()) {
+      links.push_back({{"link", link.name}, {"shapes", json::array()}});
+      continue;
+    }
+    json shapes = json::array();
+    for (const Shape& shape : link.geometry.shapes) {
+      static const char* kinds[] = {"box", "cylinder", "sphere", "mesh"};
+      json entry = {{"kind", kinds[static_cast<int>(shape.kind)]}, {"source", shape.source}, {"describe", shape.describe()}};
+      if (std::isfinite(shape.volume())) entry["volume"] = shape.volume();
+      if (shape.kind == Shape::Kind::mesh) entry["closed"] = shape.closed;
+      shapes.push_back(entry);
+    }
+    const GeometryVolume volume = geometry_volume(link.geometry, link.name);
+    const Eigen::AlignedBox3d box = link.geometry.bounds();
+    const InertiaFit fit = link_fit(link);
+    links.push_back({{"link", link.name},
+                     {"origin", link.geometry.origin},
+                     {"shapes", shapes},
+                     {"volume", volume.volume},
+                     {"volume_voxel", volume.voxel},
+                     {"bounds", {{"min", to_json(Vector(box.min()))}, {"max", to_json(Vector(box.max()))}}},
+                     {"inertia_fit",
+                      {{"verdict", fit.describe()},
+                       {"grid_residual", fit.residual},
+                       {"ellipsoid_margin", fit.ellipsoid_margin},
+                       {"grid_points", fit.grid_points},
+                       {"grid_size", fit.grid_size}}}});
+  }
+  return links;
 }
 
 std::string analysis_text(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
@@ -319,7 +439,7 @@ std::string analysis_text(const Robot& robot, const Trajectory& trajectory, cons
   for (Index i = 0; i < robot.joint_count(); ++i)
     out += fmt::format("{:>6} {:>12} {:>12} {:>14} {:>12}\n", i + 1, cell(rms.force[i]), cell(rms.moment[i]),
                        cell(rms.moment_constraint[i]), cell(rms.effort[i]));
-  return out;
+  return out + geometry_text(robot);
 }
 
 std::string analysis_json(const Robot& robot, const Trajectory& trajectory, const RmsTable& rms) {
@@ -334,6 +454,7 @@ std::string analysis_json(const Robot& robot, const Trajectory& trajectory, cons
         {"moment_constraint", to_json(rms.moment_constraint)},
         {"torque", to_json(rms.effort)}}},
   };
+  if (any_geometry(robot)) document["geometry"] = geometry_json(robot);
   return outputs::json_text(document);
 }
 

@@ -1,5 +1,5 @@
 // Conformance checks for plugins: what a third party runs on its own model, objective or solver
-// before shipping it, and what tests/test_conformance.cpp runs on every in-tree plugin.
+// before shipping it, and what tests/plugins_conformance.cpp runs on every in-tree plugin.
 //
 // Every check returns a Report: the list of what failed (plugin, check, message) and the measured
 // derivative errors. Nothing asserts, and nothing throws for a plugin's fault: an exception thrown
@@ -11,7 +11,7 @@
 //   std::cout << report.text();
 //   return report.passed() ? 0 : 1;
 //
-// What is checked (see README.md, "SDK"):
+// What is checked (see docs/sdk.md):
 //  - info and descriptor: the name is [a-z][a-z0-9_]* and matches the file name
 //    cfw_<kind>_<name>.so, the kind matches, version and summary are present; the descriptor's
 //    handshake fields and factories agree with its kind (check_descriptor);

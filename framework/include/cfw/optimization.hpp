@@ -4,18 +4,20 @@
 
 #include <cfw/certificate.hpp>
 #include <cfw/dynamics.hpp>
+#include <cfw/model.hpp>
 #include <cfw/registry.hpp>
 #include <cfw/robot.hpp>
 #include <cfw/solver.hpp>
 #include <cfw/trajectory.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace cfw {
 
-// How the objective is evaluated during a solve (README.md, "Performance").
+// How the objective is evaluated during a solve (docs/performance.md).
 //   regressor: the objective plugin on the precomputed reactions (Gram matrices): an evaluation
 //     costs the same whatever the number of samples; exact gradients and Hessians.
 //   direct: every evaluation reruns direct Newton-Euler (reaction_wrenches) over all samples on
@@ -34,7 +36,7 @@ struct OptimizationRequest {
   std::function<void(long evaluation, double value)> on_evaluation;
   // Wall-clock seconds for set-up and solve (0 = none). The solver is given what is left
   // (Problem::seconds_left); past it Problem's evaluations throw TimeLimitReached and the result
-  // is the best point evaluated, status time_limit (README.md, "Misbehaving plugins").
+  // is the best point evaluated, status time_limit (docs/errors.md, "Misbehaving plugins").
   double time_limit = 0;
 };
 
@@ -46,6 +48,7 @@ struct LinkDesign {
   Eigen::Matrix<double, 10, 1> parameters;
   MassProperties properties;
   std::vector<PointMass> point_masses;
+  std::optional<DensityField> density;  // density models only
   Realizability realizability;
 };
 
@@ -53,7 +56,7 @@ struct LinkDesign {
 // converged (iteration_limit); conformance checks hold objectives to it.
 inline constexpr std::size_t kMaxScreeningRounds = 30;
 
-// Where the solve starts, and how that relates to the robot as given (README "Start point").
+// Where the solve starts, and how that relates to the robot as given (docs/plugins.md, "Start point").
 // The model's start (equimomental to the original) when it is a feasible design; otherwise the
 // feasible design whose inertial parameters are nearest to the original's: non-negative least
 // squares on the per-link scaled parameters (mass / m, first moment / (m L), inertia / (m L^2),
@@ -62,9 +65,14 @@ inline constexpr std::size_t kMaxScreeningRounds = 30;
 // after the fit.
 struct StartPoint {
   Vector x;                               // model variables
-  bool original_in_design_space = true;   // the model's start satisfies its bounds and linear rows
+  bool original_in_design_space = true;   // the start's parameters are the original's (kSameDesign)
+  bool model_start = true;                // the model's start was feasible and is used (else the fit)
+  bool model_start_is_original = true;    // the model's start has the original's parameters (kSameDesign)
   // Per link: |D (phi_start - phi_original)| / |D phi_original|, D the scaling above.
   std::vector<double> link_distance;
+  // Per link, the start's mass properties against the original's: |c_start - c| (m) and
+  // |I_start - I|_F / |I|_F of the inertias about each one's COM.
+  std::vector<double> com_offset, inertia_difference;
   double objective = 0;                   // the objective there (optimize fills it)
 };
 // Relative parameter distance below which a fitted start counts as the original itself.
@@ -82,7 +90,7 @@ SolverStatus judged_status(SolverStatus claimed, const Certificate& certificate,
 struct OptimizationResult {
   MomentMode moment_mode = MomentMode::full;  // the objective's moment option, for the RMS tables
   Robot optimized_robot;
-  double original_objective = 0;   // at the model's start point, equimomental to the original
+  double original_objective = 0;   // of the robot as given (at the model's start when that is equimomental)
   StartPoint start;                // where the solver started (objective: start.objective)
   SolverStatus solver_status = SolverStatus::failed;  // what the solver claimed; summary.status is the kernel's
   double optimized_objective = 0;  // at the solver's best point

@@ -27,14 +27,15 @@ namespace cfw {
 //  - a contract changes meaning (the order of the ten inertial parameters, frames, what x holds).
 // Not a bump: new free functions or headers in libcfw (e.g. conformance.hpp), new plugins, kernel
 // internals. Host and plugins share one C++ runtime and libcfw: build plugins with the compiler,
-// standard library and Eigen that cfw was built with (README.md, SDK).
+// standard library and Eigen that cfw was built with (docs/sdk.md).
 // Version 2: Objective::use_factory and certificate_terms, Solver::capabilities, and Robot/Link with
 // joint placements (URDF, modified DH).
 // Version 3: Objective::update_working_set (constraint screening), Problem's warm start, time
 // limit, fault and best-point members, SolverSummary::working_set_rows.
 // Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name), OptionSpec::range
 // (declared option ranges), SolverCapabilities::reentrant and shared_state; Link and Robot
-// gained the file's joints (FileJoint, limits, mimic) and locked joints.
+// gained the file's joints (FileJoint, limits, mimic) and locked joints; Model::density_field
+// (DensityField) for density models.
 inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };

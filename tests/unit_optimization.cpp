@@ -1,0 +1,271 @@
+#include "support.hpp"
+
+#include <cfw/error.hpp>
+#include <cfw/optimization.hpp>
+
+#include <doctest/doctest.h>
+
+#include <numbers>
+
+using namespace cfw;
+
+namespace {
+
+OptimizationResult solve(const std::string& solver, const OptionAssignments& solver_options,
+                         const OptionAssignments& model_options = {}) {
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", solver);
+  request.model_options = model_options;
+  request.solver_options = solver_options;
+  return optimize(PluginRegistry(), request);
+}
+
+// z from the optimized robot's reactions by direct Newton-Euler, with the default weights.
+double direct_z(const OptimizationResult& r) {
+  return 0.5 * (r.optimized_rms.force.sum() + r.optimized_rms.moment.sum());
+}
+
+}  // namespace
+
+TEST_CASE("optimization: the paper's problem solves below its z = 395.23 with ipopt and nlopt slsqp") {
+  const OptimizationResult ipopt = solve("ipopt", {});
+  const OptimizationResult slsqp = solve("nlopt", {{"algorithm", "slsqp"}});
+  for (const OptimizationResult* r : {&ipopt, &slsqp}) {
+    INFO(r->summary.brief());
+    REQUIRE(is_success(r->summary.status));
+    CHECK(r->optimized_objective < test::kPaperOptimizedZ);
+    CHECK(r->original_objective == doctest::Approx(476.5806).epsilon(1e-6));
+    CHECK(direct_z(*r) == doctest::Approx(r->optimized_objective).epsilon(1e-9));
+    CHECK(r->summary.constraint_violation < 1e-7);
+    // The reactions the paper cannot lower stay: the forces are mostly the supported weights.
+    CHECK(r->optimized_rms.force[0] == doctest::Approx(367.9).epsilon(1e-3));
+    CHECK(r->optimized_rms.moment[1] < 5.0);
+  }
+  CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
+  // docs/conventions.md: this optimum is not physically realizable.
+  CHECK_FALSE(ipopt.all_realizable());
+}
+
+TEST_CASE("optimization: with non-negative point masses every link is realizable and the solvers agree") {
+  const OptionAssignments nonnegative{{"nonnegative", "true"}};
+  const OptimizationResult ipopt = solve("ipopt", {}, nonnegative);
+  const OptimizationResult slsqp = solve("nlopt", {{"algorithm", "slsqp"}}, nonnegative);
+  for (const OptimizationResult* r : {&ipopt, &slsqp}) {
+    INFO(r->summary.brief());
+    REQUIRE(is_success(r->summary.status));
+    CHECK(r->all_realizable());
+    CHECK(r->summary.x.minCoeff() > -1e-9);
+    CHECK(direct_z(*r) == doctest::Approx(r->optimized_objective).epsilon(1e-9));
+    for (const LinkDesign& link : r->links) CHECK(link.realizability.pseudo_inertia_psd);
+  }
+  CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
+  CHECK(ipopt.optimized_objective > 395.23);  // realizable designs pay on the moments
+}
+
+TEST_CASE("optimization: every NLopt algorithm runs the job") {
+  // The realizable problem (bounded masses): the first-order CCSA methods and derivative-free
+  // COBYLA converge slowly on it, so each gets the tolerance it reaches in well under a second.
+  const OptionAssignments nonnegative{{"nonnegative", "true"}};
+  const double reference = solve("ipopt", {}, nonnegative).optimized_objective;
+  struct Case {
+    const char* algorithm;
+    OptionAssignments options;
+    double tolerance;
+  };
+  for (const Case& c : {Case{"auglag", {}, 1e-6}, Case{"mma", {{"ftol_rel", "1e-10"}}, 1e-4},
+                        Case{"ccsaq", {{"ftol_rel", "1e-10"}}, 1e-4}, Case{"cobyla", {{"xtol_rel", "1e-4"}}, 3e-3}}) {
+    OptionAssignments options = c.options;
+    options.emplace_back("algorithm", c.algorithm);
+    const OptimizationResult r = solve("nlopt", options, nonnegative);
+    INFO(r.summary.brief());
+    CHECK(is_success(r.solver_status));
+    CHECK(r.summary.constraint_violation < 1e-6);
+    CHECK(r.all_realizable());
+    CHECK(r.optimized_objective >= reference * (1 - 1e-9));
+    CHECK(r.optimized_objective == doctest::Approx(reference).epsilon(c.tolerance));
+  }
+}
+
+TEST_CASE("optimization: on the paper's signed problem the scaled reduction lets COBYLA and AUGLAG agree") {
+  const double reference = solve("ipopt", {}).optimized_objective;
+  for (const char* algorithm : {"auglag", "cobyla"}) {
+    const OptimizationResult r = solve("nlopt", {{"algorithm", algorithm}});
+    INFO(r.summary.brief());
+    REQUIRE(is_success(r.summary.status));
+    CHECK(r.optimized_objective == doctest::Approx(reference).epsilon(1e-7));
+  }
+}
+
+TEST_CASE("optimization: a solver that stops early reports its status and best point") {
+  const OptimizationResult r = solve("ipopt", {{"max_iter", "2"}});
+  CHECK(r.summary.status == SolverStatus::iteration_limit);
+  CHECK(r.summary.backend_status == "Maximum_Iterations_Exceeded");
+  CHECK(r.summary.x.size() == 42);
+  CHECK(r.summary.x.allFinite());
+  CHECK(r.summary.iterations == 2);
+}
+
+TEST_CASE("optimization: the kernel refuses a problem the solver cannot take, naming what it has") {
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "bounds_only");
+  // The paper's mass limits (eq. 29b) are one two-sided linear row per link.
+  CHECK_THROWS_WITH_AS(optimize(PluginRegistry({std::string(CFW_FIXTURE_DIR) + "/bounds_only"}), request),
+                       "solver bounds_only cannot take linear inequality constraints: this problem has 6; it is a "
+                       "test fixture",
+                       OptionError);
+}
+
+namespace {
+
+// min t  s.t.  |(x1,x2) - a_j|^2 <= t  and  |(x3,x4) - b_j|^2 <= t: two smallest enclosing
+// circles sharing the bound t (the larger one decides it). Each constraint row touches three of
+// the five variables, so the sparse Jacobian has 3 entries per row. With `shifting`, the
+// pattern changes with x (an error the kernel must catch).
+class EnclosingCircles final : public Objective {
+ public:
+  explicit EnclosingCircles(bool shifting = false) : shifting_(shifting) {}
+  void prepare(const ReactionModel&) override {}
+  Index auxiliary_count() const override { return 1; }
+  Vector auxiliary_lower() const override { return Vector::Constant(1, 0.0); }
+  Vector auxiliary_upper() const override { return Vector::Constant(1, 1e3); }
+  Vector auxiliary_start(const VectorRef&) const override { return Vector::Constant(1, 100.0); }
+  double value(const VectorRef& x) const override { return x[4]; }
+  Vector gradient(const VectorRef&) const override { return Vector::Unit(5, 4); }
+  bool has_hessian() const override { return true; }
+  Matrix hessian(const VectorRef&) const override { return Matrix::Zero(5, 5); }
+  NonlinearConstraintBounds constraint_bounds() const override {
+    return {Vector::Constant(6, -1e20), Vector::Zero(6)};
+  }
+  Vector constraints(const VectorRef& x) const override {
+    Vector c(6);
+    for (Index j = 0; j < 3; ++j) {
+      c[j] = (x.head<2>() - a_[j]).squaredNorm() - x[4];
+      c[3 + j] = (x.segment<2>(2) - b_[j]).squaredNorm() - x[4];
+    }
+    return c;
+  }
+  Matrix constraint_jacobian(const VectorRef& x) const override { return Matrix(sparse_constraint_jacobian(x)); }
+  bool has_sparse_jacobian() const override { return true; }
+  SparseRowMatrix sparse_constraint_jacobian(const VectorRef& x) const override {
+    std::vector<Eigen::Triplet<double>> entries;
+    for (Index j = 0; j < 3; ++j) {
+      const Eigen::Vector2d da = 2 * (x.head<2>() - a_[j]), db = 2 * (x.segment<2>(2) - b_[j]);
+      entries.emplace_back(j, 0, da.x()), entries.emplace_back(j, 1, da.y()), entries.emplace_back(j, 4, -1.0);
+      entries.emplace_back(3 + j, 2, db.x()), entries.emplace_back(3 + j, 3, db.y()), entries.emplace_back(3 + j, 4, -1.0);
+    }
+    if (shifting_ && x[0] != 0) entries.emplace_back(0, 3, 0.0);  // a stored zero that comes and goes
+    SparseRowMatrix j(6, 5);
+    j.setFromTriplets(entries.begin(), entries.end());
+    return j;
+  }
+  Matrix constraint_hessian(const VectorRef&, const VectorRef& multipliers) const override {
+    Matrix h = Matrix::Zero(5, 5);
+    for (Index j = 0; j < 3; ++j) {
+      h.topLeftCorner<2, 2>().diagonal().array() += 2 * multipliers[j];
+      h.block<2, 2>(2, 2).diagonal().array() += 2 * multipliers[3 + j];
+    }
+    return h;
+  }
+
+ private:
+  bool shifting_;
+  std::array<Eigen::Vector2d, 3> a_{Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0), Eigen::Vector2d(1, 1.5)};
+  std::array<Eigen::Vector2d, 3> b_{Eigen::Vector2d(5, 5), Eigen::Vector2d(6, 5), Eigen::Vector2d(5.5, 5.2)};
+};
+
+Parametrisation free_variables(Index n) {
+  Parametrisation p;
+  p.map = SparseMatrix(kLinkParameters, n);
+  p.offset = Vector::Zero(kLinkParameters);
+  p.lower = Vector::Constant(n, -1e20);
+  p.upper = Vector::Constant(n, 1e20);
+  p.linear.matrix = Matrix(0, n);
+  p.start = Vector::Zero(n);
+  for (Index i = 0; i < n; ++i) p.variable_names.push_back("x" + std::to_string(i));
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("optimization: ipopt takes a sparse constraint Jacobian, and a pattern that changes is an error") {
+  const EnclosingCircles objective;
+  const Problem problem(free_variables(4), objective);
+  CHECK(problem.nonlinear_jacobian_nonzeros() == 18);  // 3 per row, not 5
+  const auto ipopt = PluginRegistry().create_solver("ipopt", {});
+  const SolverSummary summary = ipopt->solve(problem);
+  REQUIRE(is_success(summary.status));
+  // The larger circle is the first triangle's circumcircle: centre (1, 0.41667), R^2 = 1.17361.
+  const double centre_y = (1.5 * 1.5 - 1) / (2 * 1.5);
+  CHECK(summary.x[4] == doctest::Approx(1 + centre_y * centre_y).epsilon(1e-8));
+  CHECK(summary.x[0] == doctest::Approx(1).epsilon(1e-7));
+  CHECK(summary.x[1] == doctest::Approx(centre_y).epsilon(1e-7));
+
+  const EnclosingCircles shifting(true);
+  const Problem bad(free_variables(4), shifting);
+  CHECK_THROWS_WITH_AS(PluginRegistry().create_solver("ipopt", {})->solve(bad),
+                       doctest::Contains("changed its sparsity pattern: it must not depend on x"), PluginError);
+}
+
+TEST_CASE("optimization: the kernel's status: converged only when certified, stalled without progress") {
+  Certificate certified, open;
+  certified.available = certified.terms_given = true;
+  certified.gap = 1e-9;
+  open = certified;
+  open.gap = 0.4;
+  Certificate none;  // an objective without certificate terms
+  CHECK(judged_status(SolverStatus::acceptable, certified, 10, 5) == SolverStatus::converged);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 5) == SolverStatus::uncertified);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 10) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::converged, open, 10, 11) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::converged, none, 10, 5) == SolverStatus::converged);
+  CHECK(judged_status(SolverStatus::acceptable, none, 10, 10) == SolverStatus::stalled);
+  CHECK(judged_status(SolverStatus::iteration_limit, certified, 10, 5) == SolverStatus::iteration_limit);
+
+  // Each solver claims convergence; none is certified. max/slsqp is the reproduction
+  // (it stops at its start); the other two (harmonic/ccsaq, torque/mma) take 20 to 200 s,
+  // so rms/mma at 101 samples stands in for them (uncertified, gap 2e-3).
+  struct Case {
+    const char* objective;
+    const char* algorithm;
+    Index samples;
+  };
+  for (const Case& c : {Case{"max", "slsqp", 1001}, Case{"rms", "mma", 101}}) {
+    OptimizationRequest request = test::paper_request("sevenpoint", c.objective, "nlopt");
+    request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), c.samples);
+    request.solver_options = {{"algorithm", c.algorithm}};
+    request.model_options = {{"nonnegative", "true"}};
+    const OptimizationResult r = optimize(PluginRegistry(), request);
+    INFO(c.objective, " ", c.algorithm, ": ", r.summary.brief(), " | ", r.certificate.describe());
+    CHECK(is_success(r.solver_status));
+    CHECK_FALSE(is_success(r.summary.status));
+    CHECK((r.summary.status == SolverStatus::uncertified || r.summary.status == SolverStatus::stalled));
+    CHECK((r.summary.status == SolverStatus::stalled) == !(r.optimized_objective < r.start.objective));
+    CHECK(r.summary.message.find("cfw: not converged") != std::string::npos);
+  }
+}
+
+TEST_CASE("optimization: the start is the robot as given, or the nearest non-negative design") {
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, std::numbers::pi, 10}), 101);
+  request.solver_options = {{"max_iter", "0"}};  // the start is what is checked here
+  const OptimizationResult signed_masses = optimize(PluginRegistry(), request);
+  CHECK(signed_masses.start.original_in_design_space);
+  CHECK(signed_masses.start.objective == doctest::Approx(signed_masses.original_objective).epsilon(1e-12));
+  for (double d : signed_masses.start.link_distance) CHECK(d <= 1e-12);
+
+  request.model_options = {{"nonnegative", "true"}};
+  const OptimizationResult nonnegative = optimize(PluginRegistry(), request);
+  const StartPoint& start = nonnegative.start;
+  CHECK_FALSE(start.original_in_design_space);
+  REQUIRE(start.link_distance.size() == 6);
+  for (double d : start.link_distance) CHECK((d > 1e-6 && d < 1));  // every PUMA link needs a negative mass
+  CHECK(start.x.minCoeff() >= 0);
+  const auto model = PluginRegistry().create_model("sevenpoint", request.model_options);
+  const Parametrisation p = model->parametrise(request.robot);
+  const Vector original = request.robot.inertial_parameters();
+  CHECK(start.objective == doctest::Approx(nonnegative.summary.initial_objective).epsilon(1e-12));  // where ipopt began
+  // The total mass of every link is the original's (the model's linear rows, held by the fit).
+  const Vector masses = p.linear.matrix * start.x;
+  for (Index i = 0; i < 6; ++i) CHECK(masses[i] == doctest::Approx(request.robot.links[i].mass).epsilon(1e-9));
+  // The fit depends on the parametrisation and the original alone.
+  const StartPoint again = nearest_design(p, original);
+  CHECK((again.x - start.x).norm() <= 1e-12 * start.x.norm());
+}
