@@ -85,7 +85,9 @@ TEST_CASE("faults: a model that throws, or returns NaN, inf or the wrong size, i
 }
 
 TEST_CASE("faults: an objective's fault inside either solver is named with the call and the entry (exit 3)") {
-  // The faulty model: six variables s1..s6 and no reduction, so that entries keep their names.
+  // Objectives work on the inertial parameters phi (10 per link): their results are checked there,
+  // before the kernel composes them with the model's map, so an entry is named by its parameter.
+  // The fixture spoils entry 7 (link 1's Ixy) of a result, or its last if shorter.
   const std::string run = "--model faulty --objective faulty ";
   const std::vector<Case> cases = {
       {"--objective-opt fault=throw --objective-opt call=gradient",
@@ -95,37 +97,38 @@ TEST_CASE("faults: an objective's fault inside either solver is named with the c
       {"--objective-opt fault=throw --objective-opt call=use_factory",
        kObjective + ": use_factory threw std::runtime_error: fixture fault in use_factory"},
       {"--objective-opt fault=nan --objective-opt call=gradient",
-       kObjective + ": gradient returned NaN at entry 5 (variable s6)"},
+       kObjective + ": gradient returned NaN at entry 7 (link 1 Ixy)"},
       {"--objective-opt fault=inf --objective-opt call=gradient --objective-opt after=3",
-       kObjective + ": gradient returned inf at entry 5 (variable s6)"},
-      {"--objective-opt fault=size --objective-opt call=gradient", kObjective + ": gradient returned 5 entries, expected 6"},
+       kObjective + ": gradient returned inf at entry 7 (link 1 Ixy)"},
+      {"--objective-opt fault=size --objective-opt call=gradient", kObjective + ": gradient returned 59 entries, expected 60 (inertial parameters, then auxiliaries)"},
       // after=1: the kernel's own evaluation of the original design behaves, the solver's first does not.
       {"--objective-opt fault=inf --objective-opt call=value --objective-opt after=1", kObjective + ": value returned inf"},
       {"--objective-opt fault=nan --objective-opt call=hessian",
-       kObjective + ": hessian returned NaN at entry (1, 1) (variable s2, variable s2)"},
+       kObjective + ": hessian returned NaN at entry (7, 0) (link 1 Ixy, link 1 m)"},
       {"--objective-opt fault=size --objective-opt call=hessian",
-       kObjective + ": hessian returned a 5x6 matrix, expected 6x6"},
+       kObjective + ": hessian returned a 59x60 matrix, expected 60x60 (over the inertial parameters, then auxiliaries)"},
       // inner=max: one auxiliary variable and one constraint per sample (epigraph form).
       {"--objective-opt inner=max --objective-opt fault=nan --objective-opt call=constraints",
        kObjective + ": constraints returned NaN at entry 7 (constraint 7)"},
-      // The first call fixes the pattern (before the solve), the second is Ipopt's. Each row stores
-  // the six model variables and its own auxiliary one, so stored entry 7 is row 1's first.
+      // The first call fixes the pattern (before the solve), the second is Ipopt's. Row 0 of the
+      // epigraph stores the parameters its joint's reactions depend on and its auxiliary one;
+      // stored entry 7 is its link 2 mz.
       {"--objective-opt inner=max --objective-opt fault=nan --objective-opt call=constraint_jacobian",
-       kObjective + ": sparse_constraint_jacobian returned NaN at entry (1, 0) (constraint 1, variable s1)"},
+       kObjective + ": sparse_constraint_jacobian returned NaN at entry (0, 13) (constraint 0, link 2 mz)"},
       {"--objective-opt inner=max --objective-opt fault=nan --objective-opt call=constraint_jacobian "
        "--objective-opt after=1",
-       kObjective + ": sparse_constraint_jacobian returned NaN at entry (1, 0) (constraint 1, variable s1)"},
+       kObjective + ": sparse_constraint_jacobian returned NaN at entry (0, 13) (constraint 0, link 2 mz)"},
       {"--objective-opt inner=max --objective-opt fault=inf --objective-opt call=auxiliary_start",
        kObjective + ": auxiliary_start returned inf at entry 7 (variable auxiliary 7)"},
   };
   for (const Case& c : cases) run_faulty(run + "--solver ipopt " + c.arguments, 3, c.message);
   // NLopt's callbacks pass the fault on as Ipopt's do; it takes the dense Jacobian.
   run_faulty(run + "--solver nlopt --objective-opt fault=nan --objective-opt call=gradient --objective-opt after=2", 3,
-             kObjective + ": gradient returned NaN at entry 5 (variable s6)");
+             kObjective + ": gradient returned NaN at entry 7 (link 1 Ixy)");
   run_faulty(run + "--solver nlopt --objective-opt fault=throw_other --objective-opt call=value --objective-opt after=2",
              3, kObjective + ": value threw an exception not derived from std::exception");
   run_faulty(run + "--solver nlopt --objective-opt inner=max --objective-opt fault=nan --objective-opt call=constraint_jacobian "
-             "--objective-opt after=1", 3, kObjective + ": constraint_jacobian returned NaN at entry (7, 0) (constraint 7, variable s1)");
+             "--objective-opt after=1", 3, kObjective + ": sparse_constraint_jacobian returned NaN at entry (0, 13) (constraint 0, link 2 mz)");
 }
 
 TEST_CASE("faults: a solver that throws or returns a bad point is the culprit named, not the objective (exit 3)") {
@@ -143,7 +146,7 @@ TEST_CASE("faults: a solver that throws or returns a bad point is the culprit na
   // A solver that catches the objective's fault and claims convergence cannot hide it.
   run_faulty("--model faulty --objective faulty --objective-opt fault=nan --objective-opt call=gradient "
              "--solver faulty --solver-opt fault=swallow",
-             3, kObjective + ": gradient returned NaN at entry 5 (variable s6)");
+             3, kObjective + ": gradient returned NaN at entry 7 (link 1 Ixy)");
 }
 
 TEST_CASE("faults: a bad option, or an option that does not fit the robot, stays bad input (exit 2)") {

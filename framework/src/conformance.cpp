@@ -668,7 +668,10 @@ Report check_objective(const std::string& plugin, Objective& phi_objective, cons
                        const Parametrisation& p, const Settings& settings) {
   Report report;
   if (!guarded(report, plugin, "prepare", "prepare()", [&] { phi_objective.prepare(reactions); })) return report;
-  // Checked as the kernel solves it: composed with the model's map, over the model's variables.
+  // Declarations and the kernel's Problem are checked as the kernel solves it: composed with the
+  // model's map. Values and derivatives are checked in the objective's own variables
+  // [phi; auxiliaries], at points of the model's variables lifted there: a defect is named by the
+  // entry the plugin computes, not by a mixture of them through the map.
   ComposedObjective objective(phi_objective, p);
   const Index nx = p.variable_count();
   Index na = 0;
@@ -731,16 +734,18 @@ Report check_objective(const std::string& plugin, Objective& phi_objective, cons
     points.push_back(x);
   }
   if (!report.passed()) return report;
+  for (Vector& x : points) x = objective.lift(x);
+  const Index np = objective.parameter_count();
 
   // Evaluations must not depend on what was evaluated before.
   if (points.size() > 1)
     guarded(report, plugin, "values", "evaluating", [&] {
-      const double first = objective.value(points[0]);
-      const Vector first_gradient = objective.gradient(points[0]);
-      (void)objective.value(points[1]);
-      (void)objective.gradient(points[1]);
-      const double again = objective.value(points[0]);
-      const Vector again_gradient = objective.gradient(points[0]);
+      const double first = phi_objective.value(points[0]);
+      const Vector first_gradient = phi_objective.gradient(points[0]);
+      (void)phi_objective.value(points[1]);
+      (void)phi_objective.gradient(points[1]);
+      const double again = phi_objective.value(points[0]);
+      const Vector again_gradient = phi_objective.gradient(points[0]);
       if (!(std::abs(again - first) <= 1e-12 * std::max(1.0, std::abs(first))) ||
           first_gradient.size() != again_gradient.size() ||
           !((again_gradient - first_gradient).cwiseAbs().maxCoeff() <=
@@ -750,10 +755,10 @@ Report check_objective(const std::string& plugin, Objective& phi_objective, cons
                                "evaluating at another point: evaluations must not depend on history",
                                first, again));
     });
-  report.append(check_derivatives(plugin, objective, points, ds));
-  report.append(check_certificate_terms(plugin, objective, points, nx));
-  report.append(check_auxiliary_start(plugin, objective, points, nx));
-  report.append(check_working_set(plugin, objective, points, nx));  // last: it may change the constraint rows
+  report.append(check_derivatives(plugin, phi_objective, points, ds));
+  report.append(check_certificate_terms(plugin, phi_objective, points, np));
+  report.append(check_auxiliary_start(plugin, phi_objective, points, np));
+  report.append(check_working_set(plugin, phi_objective, points, np));  // last: it may change the constraint rows
   return report;
 }
 
