@@ -561,10 +561,13 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   INFO(lifted.summary.brief() << "; " << lifted.certificate.describe() << "; variables: " << dense.summary.brief());
   REQUIRE(lifted.variable_count == 2040);
   CHECK(lifted.solver_status == SolverStatus::converged);
-  // The bound over phi is valid but not yet tight (no correction of the dual point): reported
-  // as uncertified, never as certified.
+  // The bound over phi: the minorant's linearisation minimised exactly over the box and each
+  // link's mass row (Frank-Wolfe); valid, and within 1e-5 (it was 0.15 when the remainders went
+  // to the bounds' multipliers). Not yet always within kCertifiedGap (docs/performance.md).
+  INFO("gap " << lifted.certificate.gap);
   CHECK(lifted.certificate.available);
   CHECK(lifted.certificate.lower_bound <= lifted.optimized_objective * (1 + 1e-12));
+  CHECK(lifted.certificate.gap < 1e-5);
   CHECK(lifted.optimized_objective == doctest::Approx(dense.optimized_objective).epsilon(1e-7));
   std::filesystem::remove_all(file.parent_path());
 }

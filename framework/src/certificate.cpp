@@ -53,6 +53,7 @@ struct ActiveBlock {
 struct ActiveConstraint {
   Vector normal;
   double bound;
+  Index row = -1;  // the problem's linear row it is (side included in normal), -1 for a bound
 };
 
 // Which blocks the dual point is built on (at_kink, active_block below); at a kink the term's
@@ -382,24 +383,128 @@ ActiveSet active_set(const Problem& problem, const VectorRef& x, bool bounds_as_
   for (Index r = 0; r < problem.linear_count(); ++r) {
     const Vector row = problem.linear_matrix().row(r).head(m).transpose();
     const double ax = row.dot(x.head(m)), lower = problem.linear_lower()[r], upper = problem.linear_upper()[r];
-    if (std::isfinite(upper) && near(upper - ax, upper)) set.rows.push_back({row, upper});
-    if (std::isfinite(lower) && near(ax - lower, lower)) set.rows.push_back({-row, -lower});
+    if (std::isfinite(upper) && near(upper - ax, upper)) set.rows.push_back({row, upper, r});
+    if (std::isfinite(lower) && near(ax - lower, lower)) set.rows.push_back({-row, -lower, r});
   }
   return set;
+}
+
+// min of c t over lower <= t <= upper. A coefficient within `zero` of 0 counts as 0 against an
+// infinite bound (what it leaves is returned in `residual`, the dual equality's round-off).
+double box_minimum(double c, double lower, double upper, double zero, double& residual) {
+  const double limit = c > 0 ? lower : upper;
+  if (c == 0) return 0;
+  if (std::isfinite(limit)) return c * limit;
+  if (std::abs(c) <= zero) {
+    residual = std::max(residual, std::abs(c));
+    return 0;
+  }
+  return -std::numeric_limits<double>::infinity();
+}
+
+// The problem's linear rows whose support among the model variables meets no other row's:
+// row_of[i] is the one such row holding variable i, or -1 (in no row, or in rows that overlap).
+std::vector<Index> disjoint_rows(const Problem& problem) {
+  const Index m = problem.model_variable_count();
+  std::vector<Index> row_of(static_cast<std::size_t>(m), -1);
+  std::vector<char> overlapping(static_cast<std::size_t>(problem.linear_count()), 0);
+  for (Index r = 0; r < problem.linear_count(); ++r)
+    for (Index i = 0; i < m; ++i) {
+      if (problem.linear_matrix()(r, i) == 0) continue;
+      Index& owner = row_of[static_cast<std::size_t>(i)];
+      if (owner >= 0) overlapping[static_cast<std::size_t>(owner)] = overlapping[static_cast<std::size_t>(r)] = 1;
+      else owner = r;
+    }
+  for (Index r = 0; r < problem.linear_count(); ++r)
+    if (problem.linear_matrix().row(r).tail(problem.variable_count() - m).any()) overlapping[static_cast<std::size_t>(r)] = 1;
+  for (Index& owner : row_of)
+    if (owner >= 0 && overlapping[static_cast<std::size_t>(owner)]) owner = -1;
+  return row_of;
+}
+
+// max over lambda of d(lambda) = sum_j min_{t in box_j} (e_j + lambda a_j) t - sigma(lambda),
+// sigma = lambda upper for lambda >= 0, lambda lower below: the exact minimum of e^T t over the
+// box and lower <= a^T t <= upper (LP duality for one row). Every lambda gives a valid bound
+// (weak duality); d is concave and piecewise linear with its kinks at -e_j / a_j, so its maximum
+// is found by bisection on the sorted kinks.
+double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const Vector& upper, double row_lower,
+                   double row_upper, double zero, double& residual) {
+  const double infinity = std::numeric_limits<double>::infinity();
+  // The domain [from, to] where d is finite: e_j + lambda a_j must not pull t_j to an infinite bound.
+  double from = std::isfinite(row_lower) ? -infinity : 0.0, to = std::isfinite(row_upper) ? infinity : 0.0;
+  std::vector<double> kinks{0.0};
+  for (Index j = 0; j < e.size(); ++j) {
+    const double kink = -e[j] / a[j];
+    kinks.push_back(kink);
+    const bool up = !std::isfinite(upper[j]), down = !std::isfinite(lower[j]);  // needs e + lambda a >= 0, <= 0
+    if ((up && a[j] > 0) || (down && a[j] < 0)) from = std::max(from, kink);
+    if ((up && a[j] < 0) || (down && a[j] > 0)) to = std::min(to, kink);
+  }
+  if (from > to) return -infinity;
+  kinks.erase(std::remove_if(kinks.begin(), kinks.end(), [&](double k) { return k < from || k > to; }), kinks.end());
+  if (std::isfinite(from)) kinks.push_back(from);
+  if (std::isfinite(to)) kinks.push_back(to);
+  std::sort(kinks.begin(), kinks.end());
+  kinks.erase(std::unique(kinks.begin(), kinks.end()), kinks.end());
+  const auto d = [&](double lambda, double& left) {
+    double value = lambda >= 0 ? -lambda * row_upper : -lambda * row_lower;
+    if (lambda == 0) value = 0;
+    for (Index j = 0; j < e.size(); ++j) value += box_minimum(e[j] + lambda * a[j], lower[j], upper[j], zero, left);
+    return value;
+  };
+  std::size_t low = 0, high = kinks.size() - 1;  // the maximum lies in [low, high]
+  while (high > low) {
+    const std::size_t mid = (low + high) / 2;
+    double ignored = 0;
+    if (d(kinks[mid], ignored) < d(kinks[mid + 1], ignored)) low = mid + 1;
+    else high = mid;
+  }
+  return d(kinks[low], residual);
+}
+
+// min of e^T x over the model variables' box and the linear rows that row_of marks (each row's
+// multiplier maximised exactly, row_minimum); the other variables over their box alone. Returns
+// -infinity when that minimum is unbounded (beyond `zero`, which goes to `residual`).
+double linear_minimum(const Problem& problem, const std::vector<Index>& row_of, const Vector& e, double zero,
+                      double& residual) {
+  const Index m = problem.model_variable_count();
+  std::vector<std::vector<Index>> members(static_cast<std::size_t>(problem.linear_count()));
+  double total = 0;
+  for (Index i = 0; i < m; ++i) {
+    const Index r = row_of[static_cast<std::size_t>(i)];
+    if (r >= 0) members[static_cast<std::size_t>(r)].push_back(i);
+    else total += box_minimum(e[i], problem.lower()[i], problem.upper()[i], zero, residual);
+  }
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const std::vector<Index>& in = members[static_cast<std::size_t>(r)];
+    if (in.empty()) continue;
+    const auto gather = [&](const auto& from) {
+      Vector part(static_cast<Index>(in.size()));
+      for (std::size_t k = 0; k < in.size(); ++k) part[static_cast<Index>(k)] = from(in[k]);
+      return part;
+    };
+    total += row_minimum(gather([&](Index i) { return e[i]; }),
+                         gather([&](Index i) { return problem.linear_matrix()(r, i); }),
+                         gather([&](Index i) { return problem.lower()[i]; }),
+                         gather([&](Index i) { return problem.upper()[i]; }), problem.linear_lower()[r],
+                         problem.linear_upper()[r], zero, residual);
+  }
+  return total;
 }
 
 // The dual point of a large model (more than kLargeCertificate variables), built over the
 // inertial parameters: blocks B over [phi; 1] with phi = M x + o, so that B M is never formed
 // (it would be dense, rows x variables). u = w e on each term's active block (alpha w e over a
 // peak's active blocks, alpha and the active linear rows' nu fitted by NNLS on the stationarity
-// rows of the variables not at a bound), u = 0 at a kink; every remainder of the dual equality
-// E = M^T sum B^T u + sum nu c goes to the multipliers of finite bounds (the same device as
-// bound_with above). Valid whatever u and nu are; without the least-norm correction, a variable
-// with no finite bound on the side its remainder needs leaves a residual (no bound then).
+// rows of the variables not at a bound), u = 0 at a kink; the dual equality's remainder
+// E = M^T sum B^T u (+ nu c of rows that overlap others) is then bounded below by the exact
+// minimum of E^T x over the box and the disjoint linear rows (linear_minimum: each row's
+// multiplier maximised exactly). Valid whatever u and nu are; where that minimum is unbounded
+// (a variable without a finite bound that E pulls on) there is no bound.
 DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, const Vector& offset,
                            const std::vector<NormTerm>& terms, const std::vector<std::vector<double>>& norms,
-                           const ActiveSet& active, const Vector& phi_y, const VectorRef& x, double objective,
-                           Tolerances tolerances) {
+                           const ActiveSet& active, const std::vector<Index>& row_of, const Vector& phi_y,
+                           const VectorRef& x, double objective, Tolerances tolerances) {
   const Index m = problem.model_variable_count(), np = map.rows();
   struct Block {
     Index term;
@@ -475,34 +580,36 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
   }
   dual += g_phi.dot(offset);
   const Vector gradient = map.transpose() * g_phi;  // of the minorant at the point, over x
-  Vector equality = gradient;
+  // The fitted multipliers: all of them for the KKT residuals reported; in the bound only those
+  // of rows that overlap others (the disjoint rows' multipliers are maximised exactly below).
+  Vector kkt_equality = gradient, equality = gradient;
   DualPoint point;
   for (std::size_t a = 0; a < active.rows.size(); ++a) {
     const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
+    kkt_equality += nu * active.rows[a].normal;
+    point.complementarity += nu * (active.rows[a].bound - active.rows[a].normal.dot(x.head(m)));
+    if (active.rows[a].row >= 0 && std::find(row_of.begin(), row_of.end(), active.rows[a].row) != row_of.end()) continue;
     equality += nu * active.rows[a].normal;
     dual -= nu * active.rows[a].bound;
-    point.complementarity += nu * (active.rows[a].bound - active.rows[a].normal.dot(x.head(m)));
   }
   const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
   // KKT: free variables need a zero remainder, those at a bound one of the sign its multiplier takes.
   double kkt = 0;
   for (Index i = 0; i < m; ++i) {
     const char side = active.at_bound[static_cast<std::size_t>(i)];
-    kkt = std::max(kkt, side == 0 ? std::abs(equality[i]) : std::max(0.0, side * equality[i]));
+    kkt = std::max(kkt, side == 0 ? std::abs(kkt_equality[i]) : std::max(0.0, side * kkt_equality[i]));
   }
   point.stationarity = kkt / relative_to;
-  for (Index i = 0; i < m; ++i) {
-    const double e = equality[i];
-    const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
-    if (e == 0 || !std::isfinite(limit)) continue;
-    dual += e * limit;
-    equality[i] = 0;
-  }
+  // The rest of the dual equality, E^T x, is bounded below by its exact minimum over the box and
+  // the disjoint rows (f(x) >= f(x^) + g^T (x - x^) for the minorant's gradient g at x^, when u is
+  // its gradient: the Frank-Wolfe bound), which needs no correction of u.
+  double residual = 0;
+  dual += linear_minimum(problem, row_of, equality, kRoundOff * relative_to, residual);
   double scale_down = 1;
   for (std::size_t k = 0; k < terms.size(); ++k)
     if (used[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
   point.bound = dual / scale_down;
-  point.residual = equality.cwiseAbs().maxCoeff() / relative_to;
+  point.residual = std::isfinite(dual) ? residual / relative_to : std::numeric_limits<double>::infinity();
   return point;
 }
 
@@ -586,11 +693,12 @@ Certificate certify_large(const Problem& problem, const ComposedObjective& objec
   c.active_constraints = static_cast<Index>(active.rows.size());
   for (const char side : active.at_bound) c.active_constraints += side != 0;
   const std::vector<std::vector<double>> norms = block_norms(terms, y);
+  const std::vector<Index> row_of = disjoint_rows(problem);
   DualPoint best;
   for (const double activity : {1e-6, 1e-5, 1e-4, 1e-3})
     for (const double kink : {0.0, 1e-6, 1e-4})
-      best = better(best, large_dual_point(problem, objective.map(), objective.offset(), terms, norms, active, y, x,
-                                           c.objective, {activity, kink}));
+      best = better(best, large_dual_point(problem, objective.map(), objective.offset(), terms, norms, active, row_of,
+                                           y, x, c.objective, {activity, kink}));
   c.stationarity = best.stationarity;
   c.complementarity = best.complementarity;
   c.dual_residual = best.residual;

@@ -523,6 +523,8 @@ class IpoptSolver : public cfw::Solver {
     if (const auto console = application_->Jnlst()->GetJournal("console"); Ipopt::IsValid(console))
       console->SetAllPrintLevels(static_cast<Ipopt::EJournalLevel>(print_level));
     const auto status = application_->Initialize(option_file);
+    IpoptIndex pivot_order = 0;  // given on the command line or in the option file
+    pivot_order_given_ = application_->Options()->GetIntegerValue("mumps_pivot_order", pivot_order, "");
     if (status != Ipopt::Solve_Succeeded)
       throw cfw::OptionError(kOwner + ": Ipopt could not initialise (" + meaning(status).name +
                              "); check ipopt.option_file_name and ipopt.output_file (print_level=5 shows why)");
@@ -559,6 +561,11 @@ class IpoptSolver : public cfw::Solver {
       throw cfw::OptionError(kOwner + ": formulation=lifted needs an objective composed with a model's map (cfw run "
                                       "gives one; --evaluation direct does not)");
     const bool lifted = formulation_ == "lifted" || (formulation_ == "auto" && problem.prefers_lifted());
+    // The lifted KKT system has a few dense rows (phi's, each over a link's variables): MUMPS's
+    // automatic choice (SCOTCH or METIS here) makes it 50-100x slower than QAMD, which orders
+    // quasi-dense rows last (measured on 12 000 variables: 98 s and 77 s against 0.9 s for five
+    // iterations; docs/performance.md).
+    if (!pivot_order_given_) application_->Options()->SetIntegerValue("mumps_pivot_order", lifted ? 6 : 7);
     auto* adapter = lifted ? new LiftedAdapter(problem, lower_infinity, upper_infinity)
                            : new ProblemAdapter(problem, lower_infinity, upper_infinity);
     const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
@@ -696,6 +703,7 @@ class IpoptSolver : public cfw::Solver {
   std::vector<std::pair<std::string, std::string>> native_;  // the ipopt.* options given, as written
   bool hessian_approximation_given_ = false;
   std::string formulation_;  // auto, lifted or variables (the formulation option)
+  bool pivot_order_given_ = false;  // ipopt.mumps_pivot_order (or the option file) chose MUMPS's ordering
 };
 
 CFW_EXPORT_SOLVER(IpoptSolver)
