@@ -207,7 +207,7 @@ Report solve_reference(const std::string& plugin, Solver& solver, const Referenc
   Report report;
   const ReferenceObjective objective(spec.nonlinear);
   Parametrisation p;
-  p.map = Matrix::Zero(0, kReferenceVariables);
+  p.map = SparseMatrix(0, kReferenceVariables);
   p.offset = Vector(0);
   p.lower = Vector::Constant(kReferenceVariables, -kInfinity);
   p.upper = Vector::Constant(kReferenceVariables, kInfinity);
@@ -664,10 +664,15 @@ Report check_working_set(const std::string& plugin, Objective& objective, const 
   return report;
 }
 
-Report check_objective(const std::string& plugin, Objective& objective, const ReactionModel& reactions,
+Report check_objective(const std::string& plugin, Objective& phi_objective, const ReactionModel& reactions,
                        const Parametrisation& p, const Settings& settings) {
   Report report;
-  if (!guarded(report, plugin, "prepare", "prepare()", [&] { objective.prepare(reactions); })) return report;
+  if (!guarded(report, plugin, "prepare", "prepare()", [&] { phi_objective.prepare(reactions); })) return report;
+  // Declarations and the kernel's Problem are checked as the kernel solves it: composed with the
+  // model's map. Values and derivatives are checked in the objective's own variables
+  // [phi; auxiliaries], at points of the model's variables lifted there: a defect is named by the
+  // entry the plugin computes, not by a mixture of them through the map.
+  ComposedObjective objective(phi_objective, p);
   const Index nx = p.variable_count();
   Index na = 0;
   Vector aux_lower, aux_upper;
@@ -729,16 +734,18 @@ Report check_objective(const std::string& plugin, Objective& objective, const Re
     points.push_back(x);
   }
   if (!report.passed()) return report;
+  for (Vector& x : points) x = objective.lift(x);
+  const Index np = objective.parameter_count();
 
   // Evaluations must not depend on what was evaluated before.
   if (points.size() > 1)
     guarded(report, plugin, "values", "evaluating", [&] {
-      const double first = objective.value(points[0]);
-      const Vector first_gradient = objective.gradient(points[0]);
-      (void)objective.value(points[1]);
-      (void)objective.gradient(points[1]);
-      const double again = objective.value(points[0]);
-      const Vector again_gradient = objective.gradient(points[0]);
+      const double first = phi_objective.value(points[0]);
+      const Vector first_gradient = phi_objective.gradient(points[0]);
+      (void)phi_objective.value(points[1]);
+      (void)phi_objective.gradient(points[1]);
+      const double again = phi_objective.value(points[0]);
+      const Vector again_gradient = phi_objective.gradient(points[0]);
       if (!(std::abs(again - first) <= 1e-12 * std::max(1.0, std::abs(first))) ||
           first_gradient.size() != again_gradient.size() ||
           !((again_gradient - first_gradient).cwiseAbs().maxCoeff() <=
@@ -748,10 +755,10 @@ Report check_objective(const std::string& plugin, Objective& objective, const Re
                                "evaluating at another point: evaluations must not depend on history",
                                first, again));
     });
-  report.append(check_derivatives(plugin, objective, points, ds));
-  report.append(check_certificate_terms(plugin, objective, points, nx));
-  report.append(check_auxiliary_start(plugin, objective, points, nx));
-  report.append(check_working_set(plugin, objective, points, nx));  // last: it may change the constraint rows
+  report.append(check_derivatives(plugin, phi_objective, points, ds));
+  report.append(check_certificate_terms(plugin, phi_objective, points, np));
+  report.append(check_auxiliary_start(plugin, phi_objective, points, np));
+  report.append(check_working_set(plugin, phi_objective, points, np));  // last: it may change the constraint rows
   return report;
 }
 
@@ -803,7 +810,7 @@ Report check_plugin(const PluginRegistry& registry, PluginKind kind, const std::
             regressor = std::make_unique<Regressor>(settings.robot, trajectory_for(settings));
           }))
         break;
-      const ReactionModel reactions(*regressor, parametrisation);
+      const ReactionModel reactions(*regressor);
       const RegistryObjectives factory(registry);  // valid until prepare() returns
       if (!guarded(report, plugin, "create", "use_factory()", [&] { objective->use_factory(factory); })) break;
       report.append(check_objective(plugin, *objective, reactions, parametrisation, settings));

@@ -133,10 +133,9 @@ class DensityModel final : public cfw::Model {
       p.linear.names.push_back(fmt::format("{} total mass", link.name));
       p.start.segment(first_[i], count).setConstant((1 - keep_) * link.mass / static_cast<double>(count));
     }
-    // Built sparse (10 entries per column); the kernel's map is dense today.
-    Eigen::SparseMatrix<double> map(n * cfw::kLinkParameters, nx);
-    map.setFromTriplets(entries.begin(), entries.end());
-    p.map = cfw::Matrix(map);
+    // Built sparse from triplets: 10 entries per voxel column (issue 12's sparse map).
+    p.map.resize(n * cfw::kLinkParameters, nx);
+    p.map.setFromTriplets(entries.begin(), entries.end());
     return p;
   }
 
