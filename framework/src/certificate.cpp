@@ -233,7 +233,11 @@ DualPoint build_dual_point(const Problem& problem, const std::vector<NormTerm>& 
     // A tiny shift keeps CHOLMOD going where no block moves a variable; the residual check catches it.
     const double shift = 1e-14 * std::max(1.0, normal.diagonal().cwiseAbs().maxCoeff());
     for (Index i = 0; i < m; ++i) normal.coeffRef(i, i) += shift;
-    Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky(normal);  // small: no BLAS, no threads
+    Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky;  // small: no BLAS, no threads
+    // A system that is not positive definite is an expected outcome here (info() says so), not
+    // something CHOLMOD should print to the user's terminal.
+    cholesky.cholmod().print = 0;
+    cholesky.compute(normal);
     if (cholesky.info() != Eigen::Success) return std::nullopt;
     Vector delta = G.transpose() * Vector(cholesky.solve(Vector(-residual)));
     if (tangent) {
