@@ -4,6 +4,7 @@
 //                          reaction pass against KDL, direct evaluation, solves, the whole CLI
 //   cfw_bench --scaling    also the scaling sweep: regressor build and evaluation against the
 //                          samples (10^2 .. 10^6) and the links (6 .. 60), memory (a few minutes)
+#include "composed.hpp"     // test::composed: an objective over the model's variables
 #include "random_arms.hpp"  // random_robot, random_states: the arms and states of the sweeps
 
 #include <cfw/optimization.hpp>
@@ -27,8 +28,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <numbers>
+#include <stdexcept>
 
 using namespace cfw;
 
@@ -314,7 +318,7 @@ void scaling_links(const PluginRegistry& registry) {
 void large_model(const PluginRegistry& registry, Index per_link) {
   const Robot robot = default_robot();
   const Trajectory trajectory = default_trajectory(6);
-  const std::string grid = test::source_path("plugins/models/cloud/puma560_grid.yaml");
+  const std::string grid = std::string(CFW_SOURCE_DIR) + "/plugins/models/cloud/puma560_grid.yaml";
   const auto grid_model = registry.create_model("cloud", {{"points", grid}});
   const Parametrisation grid_p = grid_model->parametrise(robot);
   std::string text = "links:\n";
@@ -332,8 +336,10 @@ void large_model(const PluginRegistry& registry, Index per_link) {
     }
     text += "]\n";
   }
-  const auto dir = test::fresh_directory("bench_large");
-  test::write_file(dir / "points.yaml", text);
+  std::string dir_template = (std::filesystem::temp_directory_path() / "cfw_bench_large_XXXXXX").string();
+  if (::mkdtemp(dir_template.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
+  const std::filesystem::path dir = dir_template;
+  std::ofstream(dir / "points.yaml") << text;
   const OptionAssignments model{{"points", (dir / "points.yaml").string()}, {"nonnegative", "true"}};
 
   fmt::print("\n10^5 variables: cloud of {} non-negative points per link ({} variables), rms, ipopt (lifted)\n",

@@ -7,6 +7,7 @@
 #include <cfw/optimization.hpp>
 #include <cfw/robot.hpp>
 
+#include "../bench/composed.hpp"     // composed
 #include "../bench/random_arms.hpp"  // random_robot, random_states
 
 #include <Eigen/Geometry>
@@ -27,20 +28,6 @@ namespace cfw::test {
 inline constexpr std::array<double, 6> kPaperForce{367.975, 264.788, 110.219, 24.138, 13.797, 3.452};
 inline constexpr std::array<double, 6> kPaperMoment{73.119, 75.613, 14.474, 5.433, 0.111, 0.0755};
 inline constexpr double kPaperOptimizedZ = 395.23;
-
-// `objective` (a plugin, over the inertial parameters) prepared on the reactions of `regressor`
-// and composed with the model's map, as optimize() does: an objective over the model's variables
-// that keeps the plugin alive.
-inline std::shared_ptr<Objective> composed(const std::shared_ptr<Objective>& objective, const Regressor& regressor,
-                                           const Parametrisation& parametrisation) {
-  objective->prepare(ReactionModel(regressor));
-  struct Holder {
-    std::shared_ptr<Objective> plugin;
-    ComposedObjective composed;
-  };
-  const auto holder = std::make_shared<Holder>(Holder{objective, ComposedObjective(*objective, parametrisation)});
-  return std::shared_ptr<Objective>(holder, &holder->composed);
-}
 
 inline std::string source_path(const std::string& relative) { return std::string(CFW_SOURCE_DIR) + "/" + relative; }
 
