@@ -556,18 +556,21 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
   request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
   const OptimizationResult lifted = optimize(PluginRegistry(), request);  // auto: lifted
-  request.solver_options = {{"formulation", "variables"}};
+  // Ipopt's default bound relaxation (1e-8) leaves the variables form 8e-7 above the optimum
+  // here; the lifted form keeps the bounds exact, so the comparison does too.
+  request.solver_options = {{"formulation", "variables"}, {"ipopt.bound_relax_factor", "0"}};
   const OptimizationResult dense = optimize(PluginRegistry(), request);
   INFO(lifted.summary.brief() << "; " << lifted.certificate.describe() << "; variables: " << dense.summary.brief());
   REQUIRE(lifted.variable_count == 2040);
   CHECK(lifted.solver_status == SolverStatus::converged);
   // The bound over phi: the minorant's linearisation minimised exactly over the box and each
-  // link's mass row (Frank-Wolfe); valid, and within 1e-5 (it was 0.15 when the remainders went
-  // to the bounds' multipliers). Not yet always within kCertifiedGap (docs/performance.md).
+  // link's mass row (Frank-Wolfe), at a point Ipopt found with exact bounds (lifted form): valid
+  // and tight (it was 0.15 when the remainders went to the bounds' multipliers).
   INFO("gap " << lifted.certificate.gap);
   CHECK(lifted.certificate.available);
   CHECK(lifted.certificate.lower_bound <= lifted.optimized_objective * (1 + 1e-12));
-  CHECK(lifted.certificate.gap < 1e-5);
+  CHECK(lifted.certificate.certified());
+  CHECK(lifted.summary.status == SolverStatus::converged);
   CHECK(lifted.optimized_objective == doctest::Approx(dense.optimized_objective).epsilon(1e-7));
   std::filesystem::remove_all(file.parent_path());
 }

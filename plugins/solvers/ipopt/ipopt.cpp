@@ -525,6 +525,8 @@ class IpoptSolver : public cfw::Solver {
     const auto status = application_->Initialize(option_file);
     IpoptIndex pivot_order = 0;  // given on the command line or in the option file
     pivot_order_given_ = application_->Options()->GetIntegerValue("mumps_pivot_order", pivot_order, "");
+    Number relax = 0;
+    bound_relax_given_ = application_->Options()->GetNumericValue("bound_relax_factor", relax, "");
     if (status != Ipopt::Solve_Succeeded)
       throw cfw::OptionError(kOwner + ": Ipopt could not initialise (" + meaning(status).name +
                              "); check ipopt.option_file_name and ipopt.output_file (print_level=5 shows why)");
@@ -566,6 +568,11 @@ class IpoptSolver : public cfw::Solver {
     // quasi-dense rows last (measured on 12 000 variables: 98 s and 77 s against 0.9 s for five
     // iterations; docs/performance.md).
     if (!pivot_order_given_) application_->Options()->SetIntegerValue("mumps_pivot_order", lifted ? 6 : 7);
+    // Ipopt relaxes every bound by 1e-8 and moves the result back inside: with 10^4+ non-negative
+    // variables the points pushed back sum to a suboptimal design (about 2e-7 of z per variable;
+    // gap 4.3e-6 at 12 000 variables, 2.8e-10 without the relaxation). The lifted form keeps the
+    // bounds exact; the other form keeps Ipopt's default (the paper's job unchanged).
+    if (!bound_relax_given_) application_->Options()->SetNumericValue("bound_relax_factor", lifted ? 0.0 : 1e-8);
     auto* adapter = lifted ? new LiftedAdapter(problem, lower_infinity, upper_infinity)
                            : new ProblemAdapter(problem, lower_infinity, upper_infinity);
     const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
@@ -704,6 +711,7 @@ class IpoptSolver : public cfw::Solver {
   bool hessian_approximation_given_ = false;
   std::string formulation_;  // auto, lifted or variables (the formulation option)
   bool pivot_order_given_ = false;  // ipopt.mumps_pivot_order (or the option file) chose MUMPS's ordering
+  bool bound_relax_given_ = false;  // ipopt.bound_relax_factor (or the option file) was set
 };
 
 CFW_EXPORT_SOLVER(IpoptSolver)
