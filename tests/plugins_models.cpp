@@ -575,6 +575,24 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   std::filesystem::remove_all(file.parent_path());
 }
 
+TEST_CASE("cloud: 12000 non-negative points: lifted Ipopt certifies in seconds (QAMD, exact bounds)") {
+  // 2000 points per link: with MUMPS's automatic ordering this ran > 15 min; with Ipopt's bound
+  // relaxation the points pushed back onto their bounds left the design 4.3e-6 above its bound.
+  const auto file = cloud_file("cloud_12000", 2000);
+  OptimizationRequest request = test::paper_request("cloud", "rms", "ipopt");
+  request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
+  const auto start = std::chrono::steady_clock::now();
+  const OptimizationResult r = optimize(PluginRegistry(), request);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.summary.brief() << "; " << r.certificate.describe());
+  REQUIRE(r.variable_count == 12000);
+  CHECK(r.certificate.certified());
+  CHECK(r.summary.status == SolverStatus::converged);
+  CHECK(seconds < 120);  // measured: about 3 s
+  std::filesystem::remove_all(file.parent_path());
+}
+
 TEST_CASE("cloud: Ipopt's lifted formulation (phi as variables) reaches the same certified optimum as the direct one") {
   // 27 non-negative points per link: 162 bounded variables, more than phi's 60, so auto is lifted.
   const OptionAssignments model{{"points", test::source_path("plugins/models/cloud/puma560_grid.yaml")},
