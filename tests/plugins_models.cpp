@@ -556,19 +556,40 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
   request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
   const OptimizationResult lifted = optimize(PluginRegistry(), request);  // auto: lifted
-  request.solver_options = {{"formulation", "variables"}};
+  // Ipopt's default bound relaxation (1e-8) leaves the variables form 8e-7 above the optimum
+  // here; the lifted form keeps the bounds exact, so the comparison does too.
+  request.solver_options = {{"formulation", "variables"}, {"ipopt.bound_relax_factor", "0"}};
   const OptimizationResult dense = optimize(PluginRegistry(), request);
   INFO(lifted.summary.brief() << "; " << lifted.certificate.describe() << "; variables: " << dense.summary.brief());
   REQUIRE(lifted.variable_count == 2040);
   CHECK(lifted.solver_status == SolverStatus::converged);
   // The bound over phi: the minorant's linearisation minimised exactly over the box and each
-  // link's mass row (Frank-Wolfe); valid, and within 1e-5 (it was 0.15 when the remainders went
-  // to the bounds' multipliers). Not yet always within kCertifiedGap (docs/performance.md).
+  // link's mass row (Frank-Wolfe), at a point Ipopt found with exact bounds (lifted form): valid
+  // and tight (it was 0.15 when the remainders went to the bounds' multipliers).
   INFO("gap " << lifted.certificate.gap);
   CHECK(lifted.certificate.available);
   CHECK(lifted.certificate.lower_bound <= lifted.optimized_objective * (1 + 1e-12));
-  CHECK(lifted.certificate.gap < 1e-5);
+  CHECK(lifted.certificate.certified());
+  CHECK(lifted.summary.status == SolverStatus::converged);
   CHECK(lifted.optimized_objective == doctest::Approx(dense.optimized_objective).epsilon(1e-7));
+  std::filesystem::remove_all(file.parent_path());
+}
+
+TEST_CASE("cloud: 12000 non-negative points: lifted Ipopt certifies in seconds (QAMD, exact bounds)") {
+  // 2000 points per link: with MUMPS's automatic ordering this ran > 15 min; with Ipopt's bound
+  // relaxation the points pushed back onto their bounds left the design 4.3e-6 above its bound.
+  const auto file = cloud_file("cloud_12000", 2000);
+  OptimizationRequest request = test::paper_request("cloud", "rms", "ipopt");
+  request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
+  request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
+  const auto start = std::chrono::steady_clock::now();
+  const OptimizationResult r = optimize(PluginRegistry(), request);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.summary.brief() << "; " << r.certificate.describe());
+  REQUIRE(r.variable_count == 12000);
+  CHECK(r.certificate.certified());
+  CHECK(r.summary.status == SolverStatus::converged);
+  CHECK(seconds < 120);  // measured: about 3 s
   std::filesystem::remove_all(file.parent_path());
 }
 
