@@ -207,7 +207,7 @@ add_dependencies(cli_library cfw_model_sevenpoint cfw_objective_rms cfw_solver_i
 
 # The longest suites first, so that `ctest -j2` in a fresh build tree (no CTestCostData.txt yet:
 # CI) does not start one of them last on an otherwise idle core. The costs are their Release
-# seconds on the 2-core machine (commit 54f4395), plugins_density and cli_bad_inputs raised for
+# seconds on the 2-core machine (commits 54f4395 and, for plugins_models, this merge), plugins_density and cli_bad_inputs raised for
 # their sanitizer times (100 s, 53 s); ctest orders by them, nothing else reads them.
 set_tests_properties(crosscheck_matrix PROPERTIES COST 66)
 set_tests_properties(plugins_objectives PROPERTIES COST 55)
@@ -215,7 +215,7 @@ set_tests_properties(crosscheck_sweep PROPERTIES COST 46)
 set_tests_properties(unit_optimization PROPERTIES COST 27)
 set_tests_properties(cli_bench PROPERTIES COST 23)
 set_tests_properties(unit_screening PROPERTIES COST 22)
-set_tests_properties(plugins_models PROPERTIES COST 21)
+set_tests_properties(plugins_models PROPERTIES COST 66)
 set_tests_properties(plugins_density PROPERTIES COST 60)
 set_tests_properties(cli_bad_inputs PROPERTIES COST 40)
 set_tests_properties(unit_faults PROPERTIES COST 13)

@@ -556,11 +556,10 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   request.model_options = {{"points", file.string()}, {"nonnegative", "true"}};
   request.trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
   const OptimizationResult lifted = optimize(PluginRegistry(), request);  // auto: lifted
-  // Ipopt's default bound relaxation (1e-8) leaves the variables form 8e-7 above the optimum
-  // here; the lifted form keeps the bounds exact, so the comparison does too.
-  request.solver_options = {{"formulation", "variables"}, {"ipopt.bound_relax_factor", "0"}};
-  const OptimizationResult dense = optimize(PluginRegistry(), request);
-  INFO(lifted.summary.brief() << "; " << lifted.certificate.describe() << "; variables: " << dense.summary.brief());
+  // The same optimum from the `variables` formulation (dense Hessian) is checked on 162 variables
+  // below; here it took 50 s of the suite (2040^2 Hessian), so the optimum rests on the
+  // certificate and the value on direct Newton-Euler.
+  INFO(lifted.summary.brief() << "; " << lifted.certificate.describe());
   REQUIRE(lifted.variable_count == 2040);
   CHECK(lifted.solver_status == SolverStatus::converged);
   // The bound over phi: the minorant's linearisation minimised exactly over the box and each
@@ -571,7 +570,7 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   CHECK(lifted.certificate.lower_bound <= lifted.optimized_objective * (1 + 1e-12));
   CHECK(lifted.certificate.certified());
   CHECK(lifted.summary.status == SolverStatus::converged);
-  CHECK(lifted.optimized_objective == doctest::Approx(dense.optimized_objective).epsilon(1e-7));
+  CHECK(direct_z(lifted.optimized_rms) == doctest::Approx(lifted.optimized_objective).epsilon(1e-9));
   std::filesystem::remove_all(file.parent_path());
 }
 
