@@ -1,12 +1,13 @@
 # One doctest executable per suite, named by layer: unit_* (the kernel's parts), plugins_* (the in-tree
 # plugins), crosscheck_* (results against independent computations), cli_* (the cfw command line and
 # the documentation it must match). Each is one CTest test of the same name.
-add_library(cfw_test_main STATIC main.cpp)
+# The build's paths reach the tests through paths.hpp, defined in paths.cpp alone, so that the other
+# test files compile the same in every clone (a compiler-cache hit in CI).
+add_library(cfw_test_main STATIC main.cpp paths.cpp)
 target_link_libraries(cfw_test_main PUBLIC doctest::doctest cfw::framework fmt::fmt)
-target_compile_definitions(cfw_test_main PUBLIC
-  CFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  CFW_CLI="$<TARGET_FILE:cfw_cli>"
-  CFW_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+target_compile_options(cfw_test_main PUBLIC "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/paths.hpp")
+set_source_files_properties(paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CFW_PATH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CFW_PATH_CLI=\"$<TARGET_FILE:cfw_cli>\";CFW_PATH_FIXTURE_DIR=\"${CMAKE_CURRENT_BINARY_DIR}/fixtures\"")
 
 # Test plugins, each in a directory of its own under fixtures/:
 #   cfw_fixture_plugin(<fixture> DIR <dir> [KIND model|objective|solver] [NAME <name>] [SOURCE <file>] [DEFINE <macro>])
