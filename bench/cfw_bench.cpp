@@ -369,6 +369,7 @@ void large_model(const PluginRegistry& registry, Index per_link) {
   fmt::print("{:<48} {:>10.3f} s  ({} iterations, {})\n", "ipopt solve", r.summary.seconds, r.summary.iterations,
              to_string(r.summary.status));
   fmt::print("{:<48} {:>10.3f} s\n", "optimize() in all", total);
+  fmt::print("{:<48} {}\n", "solver's message", r.summary.message);
   fmt::print("{:<48} {:>10.6f}  ({})\n", "objective", r.optimized_objective, r.certificate.describe());
   fmt::print("{:<48} {:>10.1e}\n", "certificate gap", r.certificate.gap);
   fmt::print("{:<48} {:>10}\n", "peak RSS of the process", megabytes(peak_rss_bytes()));

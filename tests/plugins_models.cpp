@@ -571,6 +571,18 @@ TEST_CASE("cloud: 2040 non-negative points: lifted Ipopt, and a valid bound over
   CHECK(lifted.certificate.certified());
   CHECK(lifted.summary.status == SolverStatus::converged);
   CHECK(direct_z(lifted.optimized_rms) == doctest::Approx(lifted.optimized_objective).epsilon(1e-9));
+
+  // The same problem over a working set (ipopt's working_set, auto from 10 000 variables): the
+  // points that start empty stay out of Ipopt's KKT system until their reduced costs ask for
+  // them; the optimum is the full solve's and is certified over all the variables.
+  request.solver_options = {{"working_set", "on"}};
+  const OptimizationResult rounds = optimize(PluginRegistry(), request);
+  INFO(rounds.summary.brief() << "; " << rounds.certificate.describe());
+  CHECK(rounds.summary.message.find("Working set: ") != std::string::npos);
+  CHECK(rounds.summary.message.find("solved over all the variables instead") == std::string::npos);
+  CHECK(rounds.certificate.certified());
+  CHECK(rounds.summary.status == SolverStatus::converged);
+  CHECK(rounds.optimized_objective == doctest::Approx(lifted.optimized_objective).epsilon(1e-8));
   std::filesystem::remove_all(file.parent_path());
 }
 

@@ -12,6 +12,7 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -31,6 +33,8 @@ using Ipopt::Number;
 using IpoptIndex = Ipopt::Index;  // int, unlike cfw::Index
 
 const std::string kOwner = "solver ipopt";
+// From this many model variables on, the lifted form solves over a working set (working_set=auto).
+constexpr cfw::Index kWorkingSet = 10000;
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -227,7 +231,7 @@ class ProblemAdapter : public Ipopt::TNLP {
                              Number /*regularization_size*/, Number /*alpha_du*/, Number /*alpha_pr*/,
                              IpoptIndex /*ls_trials*/, const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
-    history_.push_back({iter, obj_value, inf_pr});
+    history_.push_back({iteration_offset_ + iter, obj_value, inf_pr});
     // Ipopt 3.11 has no wall-clock limit (max_wall_time came with 3.14): stop here at cfw's.
     if (problem_.seconds_left() <= 0) timed_out_ = true;
     return !error_ && !timed_out_;
@@ -282,6 +286,7 @@ class ProblemAdapter : public Ipopt::TNLP {
   bool finalized_ = false, timed_out_ = false;
   std::exception_ptr error_;
   std::vector<cfw::IterationRecord> history_;
+  IpoptIndex iteration_offset_ = 0;  // the iterations of earlier rounds (working set)
 };
 
 // The lifted form (cfw::Problem::lifted_objective ...): variables w = [x; phi; auxiliaries], the
@@ -296,8 +301,68 @@ class LiftedAdapter : public ProblemAdapter {
         np_(problem.parameter_count()),
         na_(problem.variable_count() - problem.model_variable_count()),
         linear_(problem.linear_matrix().sparseView()),
-        map_(problem.map()) {
+        map_(problem.map()),
+        start_(nx_ + np_ + na_) {
     linear_.makeCompressed();
+    start_ << problem.start().head(nx_), problem.lift(problem.start());
+  }
+
+  // The working set (docs/plugins.md, ipopt's working_set): the model's variables that start on a
+  // bound are held there; rounds then free those whose reduced cost at the restricted optimum says
+  // the full problem would move them, until none does. Returns the number held (0: no working set,
+  // when more than a quarter of the variables start off their bounds).
+  cfw::Index hold_variables_on_bounds(double most_free_share) {
+    held_.assign(static_cast<std::size_t>(nx_), 0);
+    for (cfw::Index j = 0; j < nx_; ++j) held_[j] = start_[j] == problem_.lower()[j] || start_[j] == problem_.upper()[j];
+    if (static_cast<double>(free_count()) > most_free_share * static_cast<double>(nx_)) held_.clear();
+    return nx_ - free_count();
+  }
+
+  void free_all() { held_.clear(); }
+  void restart_from_problem_start() {
+    start_ << problem_.start().head(nx_), problem_.lift(problem_.start());
+    iteration_offset_ = history_.empty() ? 0 : history_.back().iteration;
+  }
+
+  // After a round, from the reduced costs d = (J^T lambda)_j (Ipopt's stationarity gives
+  // z_L - z_U = d, the objective not depending on x in this form): the held variables whose d has
+  // the wrong sign for the bound they are held on, by more than `tolerance`, are freed, at most
+  // `per_link` of each link's (the link of the variable's first inertial parameter), the worst
+  // first; free variables back on a bound that d keeps there are held again, so the working set
+  // stays near the optimum's support. The next round starts from this round's solution. Returns
+  // how many were freed (0: the solution is optimal over all the variables).
+  cfw::Index reprice(double tolerance, cfw::Index per_link) {
+    const cfw::Vector d = linear_.leftCols(nx_).transpose() * lambda_.head(linear_.rows()) -
+                          map_.transpose() * lambda_.segment(linear_.rows(), np_);
+    std::vector<std::vector<std::pair<double, cfw::Index>>> priced(static_cast<std::size_t>(np_ / cfw::kLinkParameters + 1));
+    for (cfw::Index j = 0; j < nx_; ++j) {
+      const double lower = problem_.lower()[j], upper = problem_.upper()[j];
+      if (lower == upper) continue;
+      const double slack = 1e-9 * std::max(1.0, std::abs(lower));
+      if (!held_[j]) {
+        if (w_[j] - lower <= slack && d[j] > tolerance) held_[j] = 1, w_[j] = lower;
+        else if (upper - w_[j] <= slack && -d[j] > tolerance) held_[j] = 1, w_[j] = upper;
+        continue;
+      }
+      const double violation = w_[j] == lower ? -d[j] : d[j];  // held on a bound
+      const cfw::Index link = map_.col(j).nonZeros() > 0 ? cfw::SparseMatrix::InnerIterator(map_, j).row() / cfw::kLinkParameters : 0;
+      if (violation > tolerance) priced[static_cast<std::size_t>(link)].emplace_back(violation, j);
+    }
+    cfw::Index freed = 0;
+    for (auto& candidates : priced) {
+      const auto take = std::min<cfw::Index>(per_link, static_cast<cfw::Index>(candidates.size()));
+      std::partial_sort(candidates.begin(), candidates.begin() + take, candidates.end(), std::greater<>());
+      for (cfw::Index k = 0; k < take; ++k) held_[candidates[k].second] = 0;
+      freed += take;
+    }
+    start_ = w_;
+    start_.segment(nx_, np_) = map_ * w_.head(nx_) + problem_.offset();
+    iteration_offset_ = history_.empty() ? 0 : history_.back().iteration;
+    return freed;
+  }
+
+  cfw::Index free_count() const {
+    return held_.empty() ? nx_ : static_cast<cfw::Index>(std::count(held_.begin(), held_.end(), 0));
   }
 
   bool get_nlp_info(IpoptIndex& n, IpoptIndex& m, IpoptIndex& nnz_jac_g, IpoptIndex& nnz_h_lag,
@@ -319,6 +384,9 @@ class LiftedAdapter : public ProblemAdapter {
       const bool phi = i >= nx_ && i < nx_ + np_;
       x_l[i] = phi ? lower_infinity_ : lower_side(problem_.lower()[k]);
       x_u[i] = phi ? upper_infinity_ : upper_side(problem_.upper()[k]);
+      // A variable outside the working set is fixed where it is: Ipopt (fixed_variable_treatment
+      // make_parameter, its default) leaves it out of the KKT system.
+      if (i < nx_ && !held_.empty() && held_[i]) x_l[i] = x_u[i] = start_[i];
     }
     const cfw::Index linear = linear_.rows();
     for (cfw::Index r = 0; r < linear; ++r) {
@@ -337,11 +405,7 @@ class LiftedAdapter : public ProblemAdapter {
                           Number* /*z_U*/, IpoptIndex /*m*/, bool init_lambda,
                           Number* /*lambda*/) override {
     if (init_z || init_lambda) return false;
-    if (init_x) {
-      Eigen::Map<cfw::Vector> w(x, n);
-      w.head(nx_) = problem_.start().head(nx_);
-      w.tail(np_ + na_) = problem_.lift(problem_.start());
-    }
+    if (init_x) Eigen::Map<cfw::Vector>(x, n) = start_;
     return true;
   }
 
@@ -397,10 +461,12 @@ class LiftedAdapter : public ProblemAdapter {
   }
 
   void finalize_solution(Ipopt::SolverReturn /*status*/, IpoptIndex n, const Number* x, const Number* /*z_L*/,
-                         const Number* /*z_U*/, IpoptIndex /*m*/, const Number* /*g*/, const Number* /*lambda*/,
+                         const Number* /*z_U*/, IpoptIndex m, const Number* /*g*/, const Number* lambda,
                          Number /*obj_value*/, const Ipopt::IpoptData* /*ip_data*/,
                          Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     const Eigen::Map<const cfw::Vector> w(x, n);
+    w_ = w;
+    lambda_ = Eigen::Map<const cfw::Vector>(lambda, m);
     solution_.resize(nx_ + na_);
     solution_ << w.head(nx_), w.tail(na_);  // the Problem's variables; phi follows from x
     finalized_ = true;
@@ -446,6 +512,9 @@ class LiftedAdapter : public ProblemAdapter {
   const cfw::Index nx_, np_, na_;
   cfw::SparseRowMatrix linear_;  // the model's rows over the Problem's variables (x, auxiliaries)
   const cfw::SparseMatrix& map_;
+  cfw::Vector start_;             // where the next round starts, over [x; phi; auxiliaries]
+  std::vector<char> held_;        // per model variable: outside the working set (empty: none held)
+  cfw::Vector w_, lambda_;        // the last round's solution and constraint multipliers
 };
 
 }  // namespace
@@ -478,7 +547,12 @@ class IpoptSolver : public cfw::Solver {
               "lifted: the inertial parameters phi as variables with phi = map x + offset as equalities (Hessian "
               "over phi only, sparse Jacobians: for models with many variables); variables: the model's variables "
               "only (dense Hessian over them); auto: lifted when the model has more variables than phi",
-              {"auto", "lifted", "variables"}}},
+              {"auto", "lifted", "variables"}},
+             {"working_set", OptionType::choice, "auto",
+              "lifted form: hold the variables that start on a bound there and free them in rounds as their "
+              "reduced costs ask (Ipopt's KKT system then has the free ones only); auto: from 10000 variables on, "
+              "when at most a quarter start off their bounds",
+              {"auto", "on", "off"}}},
             "ipopt",
             // Ipopt's pass-through options that name files: it truncates output_file when it starts.
             {{"output_file", cfw::FileRole::output}, {"option_file_name", cfw::FileRole::input}}};
@@ -492,8 +566,9 @@ class IpoptSolver : public cfw::Solver {
     application_->Jnlst()->AddJournal(Ipopt::GetRawPtr(errors_));
     set("sb", "yes", "sb");  // the banner would break silent runs; ipopt.sb=no restores it
     formulation_ = options.text("formulation");
+    working_set_ = options.text("working_set");
     for (const auto& spec : info().options)
-      if (spec.name != "formulation") set(spec.name, options.text(spec.name), spec.name);
+      if (spec.name != "formulation" && spec.name != "working_set") set(spec.name, options.text(spec.name), spec.name);
     std::string option_file;
     for (const auto& [name, value] : options.native()) {
       const std::string key = "ipopt." + name;
@@ -573,14 +648,19 @@ class IpoptSolver : public cfw::Solver {
     // gap 4.3e-6 at 12 000 variables, 2.8e-10 without the relaxation). The lifted form keeps the
     // bounds exact; the other form keeps Ipopt's default (the paper's job unchanged).
     if (!bound_relax_given_) application_->Options()->SetNumericValue("bound_relax_factor", lifted ? 0.0 : 1e-8);
-    auto* adapter = lifted ? new LiftedAdapter(problem, lower_infinity, upper_infinity)
-                           : new ProblemAdapter(problem, lower_infinity, upper_infinity);
+    auto* lifted_adapter = lifted ? new LiftedAdapter(problem, lower_infinity, upper_infinity) : nullptr;
+    ProblemAdapter* adapter = lifted ? lifted_adapter : new ProblemAdapter(problem, lower_infinity, upper_infinity);
     const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
+    const bool working_set =
+        lifted && (working_set_ == "on" || (working_set_ == "auto" && problem.model_variable_count() >= kWorkingSet)) &&
+        lifted_adapter->hold_variables_on_bounds(working_set_ == "on" ? 1.0 : 0.25) > 0;
 
+    std::string note;  // how the working set ended
     try {
       summary.initial_objective = summary.objective = problem.objective(problem.start());
       errors_->take();
-      const Ipopt::ApplicationReturnStatus status = application_->OptimizeTNLP(owner);
+      const Ipopt::ApplicationReturnStatus status =
+          working_set ? solve_over_working_set(owner, *lifted_adapter, problem, note) : application_->OptimizeTNLP(owner);
       if (adapter->error()) std::rethrow_exception(adapter->error());
       if (status == Ipopt::Invalid_Option) throw refused_option(errors_->take());
       StatusMeaning outcome = meaning(status);
@@ -588,7 +668,7 @@ class IpoptSolver : public cfw::Solver {
         outcome = {cfw::SolverStatus::time_limit, outcome.name, "Stopped at the time limit (--time-limit)."};
       summary.status = outcome.status;
       summary.backend_status = outcome.name;
-      summary.message = outcome.message;
+      summary.message = outcome.message + note;
     } catch (const cfw::Error&) {
       throw;  // a set-up fault (e.g. an objective returning the wrong size), not a numerical outcome
     } catch (const Ipopt::IpoptException& error) {
@@ -614,6 +694,34 @@ class IpoptSolver : public cfw::Solver {
   }
 
  private:
+  // The lifted form over a working set (LiftedAdapter::hold_variables_on_bounds): rounds until no
+  // held variable prices out. A round that fails (a restricted problem can be infeasible) ends
+  // the working set: the problem is then solved in full from the original start.
+  Ipopt::ApplicationReturnStatus solve_over_working_set(const Ipopt::SmartPtr<Ipopt::TNLP>& owner, LiftedAdapter& adapter,
+                                                        const cfw::Problem& problem, std::string& note) {
+    const auto solved = [](Ipopt::ApplicationReturnStatus s) {
+      return s == Ipopt::Solve_Succeeded || s == Ipopt::Solved_To_Acceptable_Level;
+    };
+    for (cfw::Index rounds = 1;; ++rounds) {
+      const Ipopt::ApplicationReturnStatus status = application_->OptimizeTNLP(owner);
+      if (adapter.error() || adapter.timed_out()) return status;
+      if (!solved(status)) {
+        note = " Working set: round " + std::to_string(rounds) + " ended " + meaning(status).name +
+               "; solved over all the variables instead.";
+        adapter.free_all();
+        adapter.restart_from_problem_start();
+        return application_->OptimizeTNLP(owner);
+      }
+      // Reduced costs are in objective units per unit of a variable: relative to z.
+      const double tolerance = 1e-9 * std::max(1.0, std::abs(problem.objective(adapter.solution())));
+      if (adapter.reprice(tolerance, 100) == 0) {
+        note = " Working set: " + std::to_string(rounds) + " rounds; " + std::to_string(adapter.free_count()) +
+               " of the " + std::to_string(problem.model_variable_count()) + " variables free.";
+        return status;
+      }
+    }
+  }
+
   // Sets an Ipopt option from text with the setter its registered type needs; `key` is how the
   // user wrote it. Values are checked first because Ipopt's own setters print their complaints.
   void set(const std::string& name, const std::string& value, const std::string& key) {
@@ -710,6 +818,7 @@ class IpoptSolver : public cfw::Solver {
   std::vector<std::pair<std::string, std::string>> native_;  // the ipopt.* options given, as written
   bool hessian_approximation_given_ = false;
   std::string formulation_;  // auto, lifted or variables (the formulation option)
+  std::string working_set_;  // auto, on or off (the working_set option)
   bool pivot_order_given_ = false;  // ipopt.mumps_pivot_order (or the option file) chose MUMPS's ordering
   bool bound_relax_given_ = false;  // ipopt.bound_relax_factor (or the option file) was set
 };
