@@ -315,7 +315,7 @@ void scaling_links(const PluginRegistry& registry) {
 // A cloud of `per_link` non-negative point masses per link on the PUMA (a 26^3 grid over the box
 // of the link's puma560_grid.yaml points, cut to `per_link`), the paper's trajectory and rms:
 // bounded variables, so nothing is reduced and Ipopt takes the lifted form.
-void large_model(const PluginRegistry& registry, Index per_link) {
+void large_model(const PluginRegistry& registry, Index per_link, const std::string& working_set) {
   const Robot robot = default_robot();
   const Trajectory trajectory = default_trajectory(6);
   const std::string grid = std::string(CFW_SOURCE_DIR) + "/plugins/models/cloud/puma560_grid.yaml";
@@ -342,8 +342,8 @@ void large_model(const PluginRegistry& registry, Index per_link) {
   std::ofstream(dir / "points.yaml") << text;
   const OptionAssignments model{{"points", (dir / "points.yaml").string()}, {"nonnegative", "true"}};
 
-  fmt::print("\n10^5 variables: cloud of {} non-negative points per link ({} variables), rms, ipopt (lifted)\n",
-             per_link, per_link * robot.joint_count());
+  fmt::print("\n10^5 variables: cloud of {} non-negative points per link ({} variables), rms, ipopt (lifted, "
+             "working_set={})\n", per_link, per_link * robot.joint_count(), working_set);
   // Objective + gradient over the model's variables, composed as optimize() does.
   {
     const auto model_plugin = registry.create_model("cloud", model);
@@ -362,7 +362,7 @@ void large_model(const PluginRegistry& registry, Index per_link) {
     fmt::print("{:<48} {:>10}\n", "map non-zeros", p.map.nonZeros());
   }
   const auto started = std::chrono::steady_clock::now();
-  const OptimizationRequest request{robot, trajectory, "cloud", "rms", "ipopt", model, {}, {}};
+  const OptimizationRequest request{robot, trajectory, "cloud", "rms", "ipopt", model, {}, {{"working_set", working_set}}};
   const OptimizationResult r = optimize(registry, request);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   fmt::print("{:<48} {:>10.3f} s\n", "prepare (regressor, model, objective, start)", r.setup_seconds);
@@ -381,18 +381,22 @@ void large_model(const PluginRegistry& registry, Index per_link) {
 int main(int argc, char** argv) {
   bool scaling = false;
   Index large = 0;
+  std::string working_set = "auto";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--scaling") == 0) {
       scaling = true;
     } else if (std::strcmp(argv[i], "--large") == 0) {
       large = 16700;
+      // ipopt's working_set for the solve: auto (the default) or off, to compare.
+      if (i + 1 < argc && (std::strcmp(argv[i + 1], "auto") == 0 || std::strcmp(argv[i + 1], "off") == 0))
+        working_set = argv[++i];
     } else {
-      fmt::print(stderr, "usage: cfw_bench [--scaling | --large]\n");
+      fmt::print(stderr, "usage: cfw_bench [--scaling | --large [auto|off]]\n");
       return 2;
     }
   }
   if (large > 0) {
-    large_model(PluginRegistry(), large);  // alone: its peak RSS is its own
+    large_model(PluginRegistry(), large, working_set);  // alone: its peak RSS is its own
     return 0;
   }
   const PluginRegistry registry;
