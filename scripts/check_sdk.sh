@@ -54,7 +54,7 @@ step "installed files"
 installed=$(cd "$prefix/include" && ls cfw)
 public=$(cd framework/include && ls cfw)
 [[ $installed == "$public" ]] || fail "installed headers ($installed) differ from framework/include/cfw ($public)"
-for private in framework/src/*.hpp; do
+for private in framework/src/*/*.hpp; do
   [[ ! -e $prefix/include/cfw/$(basename "$private") ]] || fail "private header $(basename "$private") was installed"
 done
 for file in bin/cfw lib/libcfw.so lib/cmake/cfw/cfwConfig.cmake lib/cmake/cfw/cfwConfigVersion.cmake \
