@@ -5,6 +5,7 @@
 # Install layout (relative to the prefix):
 #   bin/cfw                      RUNPATH $ORIGIN/../lib: runs without LD_LIBRARY_PATH
 #   lib/libcfw.so*               looks for plugins in lib/cfw/plugins beside itself
+#   lib/libcfw_conformance.so*   the conformance checks (cfw::conformance), for plugin authors' tests
 #   lib/cfw/plugins/*.so         the plugins (cfw_<kind>_<name>.so)
 #   include/cfw/*.hpp            the public headers (framework/include/cfw; framework/src/*.hpp stay private)
 #   lib/cmake/cfw/               cfwConfig.cmake, cfwConfigVersion.cmake, cfwTargets*.cmake, CfwPlugin.cmake
@@ -14,8 +15,9 @@ set(CFW_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cfw)
 # Plugins and programs built against cfw get C++20 and its headers from the target.
 target_compile_features(cfw PUBLIC cxx_std_20)
 set_target_properties(cfw PROPERTIES EXPORT_NAME framework)
+set_target_properties(cfw_conformance PROPERTIES EXPORT_NAME conformance)
 
-install(TARGETS cfw EXPORT cfwTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS cfw cfw_conformance EXPORT cfwTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/framework/include/cfw DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT cfwTargets NAMESPACE cfw:: DESTINATION ${CFW_CMAKE_INSTALL_DIR})

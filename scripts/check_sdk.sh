@@ -57,7 +57,7 @@ public=$(cd framework/include && ls cfw)
 for private in framework/src/*/*.hpp; do
   [[ ! -e $prefix/include/cfw/$(basename "$private") ]] || fail "private header $(basename "$private") was installed"
 done
-for file in bin/cfw lib/libcfw.so lib/cmake/cfw/cfwConfig.cmake lib/cmake/cfw/cfwConfigVersion.cmake \
+for file in bin/cfw lib/libcfw.so lib/libcfw_conformance.so lib/cmake/cfw/cfwConfig.cmake lib/cmake/cfw/cfwConfigVersion.cmake \
             lib/cmake/cfw/CfwPlugin.cmake lib/cfw/plugins/cfw_model_sevenpoint.so lib/cfw/plugins/cfw_objective_rms.so \
             lib/cfw/plugins/cfw_solver_ipopt.so lib/cfw/plugins/cfw_solver_nlopt.so; do
   [[ -e $prefix/$file ]] || fail "$prefix/$file was not installed"

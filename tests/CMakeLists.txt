@@ -56,6 +56,11 @@ foreach(suite unit_options unit_robot unit_urdf unit_geometry unit_trajectory un
   add_test(NAME ${suite} COMMAND ${suite})
 endforeach()
 target_link_libraries(unit_optimization PRIVATE nlohmann_json::nlohmann_json)
+# The kernel's layers (docs/development.md, "Layers"): dynamics sees its own headers, not those above.
+add_test(NAME unit_layers COMMAND ${CMAKE_COMMAND} "-DCOMPILER=${CMAKE_CXX_COMPILER}"
+  "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:cfw_dynamics,INCLUDE_DIRECTORIES>,|>" -DOWN=dynamics.hpp
+  -DABOVE=model.hpp|problem.hpp|plugin.hpp|certificate.hpp|registry.hpp|optimization.hpp|conformance.hpp
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
 target_link_libraries(cli_commands PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(unit_urdf PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(unit_robot PRIVATE yaml-cpp)  # cfw/yaml.hpp, tested directly
@@ -104,7 +109,7 @@ cfw_fixture_plugin(wrong_sizes DIR broken)
 cfw_fixture_plugin(short_x DIR broken KIND solver)
 cfw_fixture_plugin(wrong_certificate DIR wrong_certificate KIND objective)
 add_executable(plugins_conformance plugins_conformance.cpp)
-target_link_libraries(plugins_conformance PRIVATE cfw_test_main)
+target_link_libraries(plugins_conformance PRIVATE cfw_test_main cfw::conformance)
 add_test(NAME plugins_conformance COMMAND plugins_conformance)
 get_property(cfw_plugin_targets GLOBAL PROPERTY CFW_PLUGIN_TARGETS)
 add_dependencies(plugins_conformance ${cfw_plugin_targets}
