@@ -7,7 +7,7 @@
 #   lib/libcfw.so*               looks for plugins in lib/cfw/plugins beside itself
 #   lib/libcfw_conformance.so*   the conformance checks (cfw::conformance), for plugin authors' tests
 #   lib/cfw/plugins/*.so         the plugins (cfw_<kind>_<name>.so)
-#   include/cfw/*.hpp            the public headers (framework/include/cfw; framework/src/*.hpp stay private)
+#   include/cfw/*.hpp            the public headers (framework/include/cfw; framework/src/*/*.hpp stay private)
 #   lib/cmake/cfw/               cfwConfig.cmake, cfwConfigVersion.cmake, cfwTargets*.cmake, CfwPlugin.cmake
 include(CMakePackageConfigHelpers)
 

@@ -49,9 +49,15 @@ cfw_layer(robot
           src/robot/mjcf.cpp src/robot/geometry.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_robot.cpp
   USES cfw_yaml PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::ASSIMP cfw_mujoco)
 # Joint motion: trajectories and task sets.
-cfw_layer(motion HEADERS trajectory.hpp SOURCES src/motion/trajectory.cpp src/motion/task_set.cpp USES cfw_robot)
+cfw_layer(motion
+  HEADERS trajectory.hpp spline.hpp
+  SOURCES src/motion/trajectory.cpp src/motion/spline.cpp src/motion/trajectory_csv.cpp src/motion/trajectory_yaml.cpp
+          src/motion/task_set.cpp
+  USES cfw_robot)
 # Newton-Euler and the reaction regressor.
-cfw_layer(dynamics HEADERS dynamics.hpp SOURCES src/dynamics/dynamics.cpp src/dynamics/regressor.cpp
+cfw_layer(dynamics
+  HEADERS dynamics.hpp newton_euler.hpp regressor.hpp reaction_history.hpp
+  SOURCES src/dynamics/newton_euler.cpp src/dynamics/regressor.cpp src/dynamics/reaction_history.cpp
   USES cfw_motion)
 # The plugin interfaces (model, objective, solver), the reactions objectives see, the Problem
 # value type that assembles and checks them, and the boundary every plugin call crosses.

@@ -1,4 +1,4 @@
-// Plugin option strings (framework/src/options.cpp): one `key=value` per line, checked against a
+// Plugin option strings (framework/src/core/options.cpp): one `key=value` per line, checked against a
 // table with an option of every type, and a native prefix. A value that Options::parse accepted
 // must then read back through its typed accessor without an error.
 #include "fuzz_support.hpp"

@@ -1,4 +1,4 @@
-// The native robot file (YAML): framework/src/robot_file.cpp and yaml.cpp.
+// The native robot file (YAML): framework/src/robot/robot_file.cpp and framework/src/yaml/yaml.cpp.
 #include "robot_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

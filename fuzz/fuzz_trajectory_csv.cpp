@@ -1,4 +1,4 @@
-// CSV trajectory samples (framework/src/trajectory.cpp: time,q1 or time,q1,qd1,qdd1 with velocities and
+// CSV trajectory samples (framework/src/motion/trajectory_csv.cpp: time,q1 or time,q1,qd1,qdd1 with velocities and
 // accelerations) for a 1-joint robot, then the spline differentiation.
 #include "trajectory_common.hpp"
 

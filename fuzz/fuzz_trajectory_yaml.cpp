@@ -1,4 +1,4 @@
-// YAML trajectory files (framework/src/trajectory.cpp: cycloidal, quintic, via, csv, tasks) for a
+// YAML trajectory files (framework/src/motion/trajectory_yaml.cpp: cycloidal, quintic, via, csv, tasks) for a
 // 6-joint robot. Beside the input, in the same directory: samples.csv (6 joints) and part.yaml
 // (a cycloidal trajectory) for the csv and tasks types to refer to; the input itself is input.yaml.
 #include "trajectory_common.hpp"

@@ -1,4 +1,4 @@
-// URDF import (framework/src/urdf.cpp: TinyXML and urdfdom), and the write-back of what it accepted:
+// URDF import (framework/src/robot/urdf.cpp: TinyXML and urdfdom), and the write-back of what it accepted:
 // to_urdf of an accepted robot must read back as the same chain.
 #include "robot_common.hpp"
 

@@ -130,7 +130,7 @@ add_test(NAME plugins_objectives COMMAND plugins_objectives)
 add_dependencies(plugins_objectives cfw_cli cfw_model_sevenpoint cfw_objective_rms cfw_objective_torque cfw_objective_harmonic
   cfw_objective_max cfw_objective_sum cfw_solver_ipopt cfw_solver_nlopt)
 
-# Evaluation::direct (framework/src/direct.cpp) against the regressor path.
+# Evaluation::direct (framework/src/optimization/direct.cpp) against the regressor path.
 add_executable(crosscheck_direct crosscheck_direct.cpp)
 target_link_libraries(crosscheck_direct PRIVATE cfw_test_main nlohmann_json::nlohmann_json)
 add_test(NAME crosscheck_direct COMMAND crosscheck_direct)

@@ -1,4 +1,4 @@
-// Evaluation::direct (framework/src/direct.cpp): the rms objective recomputed by direct
+// Evaluation::direct (framework/src/optimization/direct.cpp): the rms objective recomputed by direct
 // Newton-Euler over every sample, with central finite-difference gradients, against the
 // regressor path (the rms plugin on the Gram matrices).
 #include "support.hpp"

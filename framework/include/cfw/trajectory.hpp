@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cfw/robot.hpp>
+#include <cfw/spline.hpp>  // differentiate_by_spline, smooth_by_spline: here before the split
 #include <cfw/types.hpp>
 
 #include <string>
@@ -80,18 +81,6 @@ struct ViaJoint {
 // Each joint rests at its first position before its first time and at its last after its last
 // time; the samples are uniform over [0, latest last time].
 Trajectory via_trajectory(const std::vector<ViaJoint>& joints, Index samples);
-
-// Velocities and accelerations of sampled positions from a not-a-knot cubic spline through them
-// (the spline's first and second derivatives at the samples).
-void differentiate_by_spline(const Vector& time, const Matrix& q, Matrix& qd, Matrix& qdd);
-
-// The same for noisy positions, from a cubic smoothing spline per joint (Reinsch 1967): the spline g
-// with the least integral of g''^2 whose RMS deviation from joint j's samples is noise[j], the
-// standard deviation of that joint's measurement noise (rad or m). Its ends are natural (g'' = 0).
-// smoothed receives g at the samples. A joint with noise 0 gets differentiate_by_spline's
-// interpolation; one that even the least-squares straight line fits within its noise gets that line.
-void smooth_by_spline(const Vector& time, const Matrix& q, const Vector& noise, Matrix& smoothed, Matrix& qd,
-                      Matrix& qdd);
 
 // A trajectory file: YAML (.yaml/.yml: cycloidal, quintic, via points, or a CSV file to smooth;
 // see docs/formats.md) or CSV (time,q1..qn or time,q1..qn,qd1..qdn,qdd1..qddn). Angles of revolute

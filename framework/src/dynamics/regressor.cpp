@@ -1,9 +1,9 @@
 // The reaction regressor, built with a body-frame recursion of its own (it shares no dynamics
-// code with the direct path in dynamics.cpp, so the tests comparing them mean something).
+// code with the direct path in newton_euler.cpp, so the tests comparing them mean something).
 #include "kinematics.hpp"
 #include "memory.hpp"
 
-#include <cfw/dynamics.hpp>
+#include <cfw/regressor.hpp>
 #include <cfw/error.hpp>
 
 #include <fmt/format.h>
