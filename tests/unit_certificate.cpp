@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 using namespace cfw;
 
@@ -339,4 +340,47 @@ TEST_CASE("certificate: the kernel refuses certificate terms that break their co
   CHECK(cli.exit_code == 3);
   CHECK(cli.output.find("objective wrong_certificate") != std::string::npos);
   CHECK(cli.output.find("certified") == std::string::npos);
+}
+
+TEST_CASE("certificate: partly non-negative least squares (the stationarity fit) meets its optimality conditions") {
+  SUBCASE("a closed form: the free column fits its row, the non-negative one is clipped") {
+    Matrix K(3, 1), F(3, 1);
+    K << 1, 0, 1;
+    F << 0, 1, 0;
+    const PartlyNonnegativeFit fit = partly_nonnegative_least_squares(K, F, Eigen::Vector3d(-1, 2, -3));
+    REQUIRE(fit.nonnegative.size() == 1);
+    REQUIRE(fit.free.size() == 1);
+    CHECK(fit.nonnegative[0] == 0);
+    CHECK(std::abs(fit.free[0] - 2) <= 1e-14);
+  }
+  SUBCASE("random problems: z >= 0; the residual is orthogonal to F, and to K on z's positive entries, and "
+          "K^T r <= 0 elsewhere; v is the least-norm choice") {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> normal;
+    // (rows, columns of K, columns of F): either may be empty; 12 > 8 rows makes F rank-deficient.
+    for (const auto& [rows, nonnegative, free] :
+         {std::tuple<Index, Index, Index>{8, 5, 2}, {30, 10, 6}, {8, 4, 12}, {6, 0, 3}, {10, 7, 0}}) {
+      const Matrix K = Matrix::NullaryExpr(rows, nonnegative, [&] { return normal(rng); });
+      const Matrix F = Matrix::NullaryExpr(rows, free, [&] { return normal(rng); });
+      const Vector h = Vector::NullaryExpr(rows, [&] { return normal(rng); });
+      const PartlyNonnegativeFit fit = partly_nonnegative_least_squares(K, F, h);
+      CAPTURE(rows);
+      CAPTURE(nonnegative);
+      CAPTURE(free);
+      REQUIRE(fit.nonnegative.size() == nonnegative);
+      REQUIRE(fit.free.size() == free);
+      const Vector r = h - K * fit.nonnegative - F * fit.free;
+      const double scale = 1e-10 * std::max(1.0, K.norm() + F.norm()) * h.norm();
+      if (free > 0) {
+        CHECK((F.transpose() * r).cwiseAbs().maxCoeff() <= scale);
+        const Matrix F_plus = F.completeOrthogonalDecomposition().pseudoInverse();
+        CHECK((fit.free - F_plus * (F * fit.free)).norm() <= 1e-10 * std::max(1.0, fit.free.norm()));
+      }
+      if (nonnegative > 0) {
+        CHECK(fit.nonnegative.minCoeff() >= 0);
+        const Vector w = K.transpose() * r;
+        for (Index j = 0; j < nonnegative; ++j) CHECK((fit.nonnegative[j] > 0 ? std::abs(w[j]) : w[j]) <= scale);
+      }
+    }
+  }
 }

@@ -87,206 +87,264 @@ DualPoint better(const DualPoint& a, const DualPoint& b) {
   return a.bound >= b.bound ? a : b;
 }
 
-// The stationarity fit at the point: sum_kj B_kj^T u_kj + sum_c nu_c c = 0 with
-//   u = w e (a term's single active block), u = alpha w e (alpha >= 0 summing to 1 over the
-//   active blocks of a peak), u = w v free (the blocks of a kink: any subgradient), nu >= 0,
-// by non-negative least squares after projecting out the free columns (which then take the
-// least-norm fit, in units of the term's weight: the most room in its budget); then the
-// least-norm correction of u that makes the dual equality hold (CHOLMOD), the rest of it onto
-// the multipliers of finite variable bounds, and the scaling into the budgets.
-DualPoint build_dual_point(const Problem& problem, const std::vector<NormTerm>& terms,
-                           const std::vector<std::vector<double>>& norms, const std::vector<ActiveConstraint>& active,
-                           const Vector& y, double objective, Tolerances tolerances) {
-  const Index m = problem.model_variable_count();
-  DualPoint point;
+// The certificate from the best dual point found, with the KKT residuals of `at_point`; `why` says
+// what a dual residual above round-off means for this form.
+Certificate with_bound(Certificate c, const DualPoint& at_point, const DualPoint& best, const char* why) {
+  c.stationarity = at_point.stationarity;
+  c.complementarity = at_point.complementarity;
+  c.dual_residual = best.residual;
+  if (!(best.residual <= kRoundOff)) {
+    c.reason = fmt::format("no dual-feasible point near this one (dual residual {:.1e}: {})", c.dual_residual, why);
+    return c;
+  }
+  c.lower_bound = best.bound;
+  c.gap = (c.objective - c.lower_bound) / std::max(1.0, std::abs(c.objective));
+  c.available = true;
+  return c;
+}
+
+double block_weight(const std::vector<NormTerm>& terms, const ActiveBlock& block) {
+  return terms[static_cast<std::size_t>(block.term)].weight;
+}
+
+// The blocks a dual point is built on at y, and how many of them each term has (0: none).
+struct ActiveBlocks {
   std::vector<ActiveBlock> blocks;
-  std::vector<Index> term_blocks(terms.size(), 0);
+  std::vector<Index> per_term;
+};
+
+ActiveBlocks active_blocks(const std::vector<NormTerm>& terms, const std::vector<std::vector<double>>& norms,
+                           const Vector& y, double objective, Tolerances tolerances) {
+  ActiveBlocks active;
+  active.per_term.assign(terms.size(), 0);
   for (std::size_t k = 0; k < terms.size(); ++k) {
     if (terms[k].weight == 0 || terms[k].blocks.empty()) continue;
     const double peak = *std::max_element(norms[k].begin(), norms[k].end());
     const bool kink = at_kink(terms[k].weight, peak, objective, tolerances.kink);
-    const std::size_t first = blocks.size();
+    const std::size_t first = active.blocks.size();
     for (std::size_t j = 0; j < norms[k].size(); ++j) {
       if (!active_block(norms[k][j], peak, tolerances.activity)) continue;
       const Matrix& map = terms[k].blocks[j];
-      blocks.push_back({static_cast<Index>(k), &map,
-                        norms[k][j] > 0 ? Vector(map * y / norms[k][j]) : Vector::Zero(map.rows()),
-                        kink ? ActiveBlock::kink : ActiveBlock::peak});
+      active.blocks.push_back({static_cast<Index>(k), &map,
+                               norms[k][j] > 0 ? Vector(map * y / norms[k][j]) : Vector::Zero(map.rows()),
+                               kink ? ActiveBlock::kink : ActiveBlock::peak});
     }
-    term_blocks[k] = static_cast<Index>(blocks.size() - first);
-    if (term_blocks[k] == 1 && !kink) blocks.back().kind = ActiveBlock::single;
+    active.per_term[k] = static_cast<Index>(active.blocks.size() - first);
+    if (active.per_term[k] == 1 && !kink) active.blocks.back().kind = ActiveBlock::single;
   }
-  const auto weight = [&](const ActiveBlock& block) { return terms[static_cast<std::size_t>(block.term)].weight; };
+  return active;
+}
 
-  // Unknowns: [alpha of peak blocks, nu] >= 0 (columns of K) and v of kink blocks (columns of F);
-  // rows: stationarity (m), then one sum-to-one row per peak term.
-  Vector fixed = Vector::Zero(m);
-  std::vector<Index> peak_blocks, kink_blocks, peak_terms;
+// The stationarity fit's least-squares problem, min |K z + F v - h| over z >= 0 and v free:
+// z = [alpha of the peak blocks, nu of the active constraints] (columns of K), v the free
+// directions of the kink blocks (columns of F); rows: stationarity (one per model variable),
+// then one sum-to-one row per peak term.
+struct StationaritySystem {
+  Matrix nonnegative;  // K
+  Matrix free;         // F
+  Vector target;       // h
+  std::vector<Index> peak_blocks, kink_blocks;  // indices into the blocks, in column order
+};
+
+StationaritySystem stationarity_system(const std::vector<NormTerm>& terms, const std::vector<ActiveBlock>& blocks,
+                                       const std::vector<ActiveConstraint>& active, Index m) {
+  StationaritySystem s;
+  Vector fixed = Vector::Zero(m);  // the single blocks' part, u = w e
+  std::vector<Index> peak_terms;
   Index free_count = 0;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const ActiveBlock& block = blocks[b];
-    if (block.kind == ActiveBlock::single) fixed += weight(block) * (block.map->leftCols(m).transpose() * block.direction);
-    if (block.kind == ActiveBlock::peak) peak_blocks.push_back(static_cast<Index>(b));
-    if (block.kind == ActiveBlock::kink) kink_blocks.push_back(static_cast<Index>(b)), free_count += block.map->rows();
+    if (block.kind == ActiveBlock::single)
+      fixed += block_weight(terms, block) * (block.map->leftCols(m).transpose() * block.direction);
+    if (block.kind == ActiveBlock::peak) s.peak_blocks.push_back(static_cast<Index>(b));
+    if (block.kind == ActiveBlock::kink) s.kink_blocks.push_back(static_cast<Index>(b)), free_count += block.map->rows();
   }
-  for (const Index b : peak_blocks)
+  for (const Index b : s.peak_blocks)
     if (peak_terms.empty() || peak_terms.back() != blocks[static_cast<std::size_t>(b)].term)
       peak_terms.push_back(blocks[static_cast<std::size_t>(b)].term);
   const Index rows = m + static_cast<Index>(peak_terms.size());
-  const Index unknowns = static_cast<Index>(peak_blocks.size() + active.size());
-  Matrix K = Matrix::Zero(rows, unknowns), F = Matrix::Zero(rows, free_count);
-  Vector h = Vector::Zero(rows);
-  h.head(m) = -fixed;
+  const Index peaks = static_cast<Index>(s.peak_blocks.size());
+  s.nonnegative = Matrix::Zero(rows, peaks + static_cast<Index>(active.size()));
+  s.free = Matrix::Zero(rows, free_count);
+  s.target = Vector::Zero(rows);
+  s.target.head(m) = -fixed;
   double scale = std::max(1.0, fixed.cwiseAbs().maxCoeff());
-  for (std::size_t f = 0; f < peak_blocks.size(); ++f) {
-    const ActiveBlock& block = blocks[static_cast<std::size_t>(peak_blocks[f])];
-    K.col(static_cast<Index>(f)).head(m) = weight(block) * (block.map->leftCols(m).transpose() * block.direction);
-    scale = std::max(scale, K.col(static_cast<Index>(f)).head(m).cwiseAbs().maxCoeff());
+  for (Index f = 0; f < peaks; ++f) {
+    const ActiveBlock& block = blocks[static_cast<std::size_t>(s.peak_blocks[static_cast<std::size_t>(f)])];
+    s.nonnegative.col(f).head(m) = block_weight(terms, block) * (block.map->leftCols(m).transpose() * block.direction);
+    scale = std::max(scale, s.nonnegative.col(f).head(m).cwiseAbs().maxCoeff());
   }
-  for (std::size_t a = 0; a < active.size(); ++a) K.col(static_cast<Index>(peak_blocks.size() + a)).head(m) = active[a].normal;
+  for (std::size_t a = 0; a < active.size(); ++a) s.nonnegative.col(peaks + static_cast<Index>(a)).head(m) = active[a].normal;
   for (std::size_t p = 0; p < peak_terms.size(); ++p) {
-    h[m + static_cast<Index>(p)] = scale;  // sum of the term's alphas = 1, weighted like the rest
-    for (std::size_t f = 0; f < peak_blocks.size(); ++f)
-      if (blocks[static_cast<std::size_t>(peak_blocks[f])].term == peak_terms[p]) K(m + static_cast<Index>(p), static_cast<Index>(f)) = scale;
+    s.target[m + static_cast<Index>(p)] = scale;  // sum of the term's alphas = 1, weighted like the rest
+    for (Index f = 0; f < peaks; ++f)
+      if (blocks[static_cast<std::size_t>(s.peak_blocks[static_cast<std::size_t>(f)])].term == peak_terms[p])
+        s.nonnegative(m + static_cast<Index>(p), f) = scale;
   }
   Index column = 0;
-  for (const Index b : kink_blocks) {
+  for (const Index b : s.kink_blocks) {
     const ActiveBlock& block = blocks[static_cast<std::size_t>(b)];
-    F.block(0, column, m, block.map->rows()) = weight(block) * block.map->leftCols(m).transpose();
+    s.free.block(0, column, m, block.map->rows()) = block_weight(terms, block) * block.map->leftCols(m).transpose();
     column += block.map->rows();
   }
-  // min |K z + F v - h| over z >= 0, v free: v = F^+ (h - K z), and z from the projected problem.
-  Eigen::CompleteOrthogonalDecomposition<Matrix> free_fit;
-  Matrix K_projected = K;
-  Vector h_projected = h;
-  if (free_count > 0) {
-    free_fit.compute(F);
-    if (K.cols() > 0) K_projected -= F * free_fit.solve(K);  // Eigen binds a null reference solving for no columns
-    h_projected -= F * free_fit.solve(h);
-  }
-  const Vector z = unknowns > 0 ? nonnegative_least_squares(K_projected, h_projected) : Vector();
-  const Vector v = free_count > 0 ? Vector(free_fit.solve(Vector(h - K * z))) : Vector();
+  return s;
+}
 
-  // The dual point before correction, block by block.
+// The dual point before correction, block by block: u_b = alpha w e (alpha = 1 for a single
+// block), w v at a kink; and each block's share s_b of its term's budget (alpha w, or w).
+struct DualStart {
+  Vector u;
+  std::vector<double> share;
+};
+
+DualStart dual_start(const std::vector<NormTerm>& terms, const std::vector<ActiveBlock>& blocks, const Vector& z,
+                     const Vector& v) {
   Index dual_rows = 0;
   for (const ActiveBlock& block : blocks) dual_rows += block.map->rows();
-  Vector base(dual_rows);
-  std::vector<double> block_scale(blocks.size());  // s_b: alpha w, or w at a kink
-  {
-    Index at = 0, free_at = 0;
-    std::size_t next_peak = 0;
+  DualStart start{Vector(dual_rows), std::vector<double>(blocks.size())};
+  Index at = 0, free_at = 0, next_peak = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const ActiveBlock& block = blocks[b];
+    const Index n = block.map->rows();
+    const double weight = block_weight(terms, block);
+    if (block.kind == ActiveBlock::kink) {
+      start.u.segment(at, n) = weight * v.segment(free_at, n);
+      start.share[b] = weight;
+      free_at += n;
+    } else {
+      const double alpha = block.kind == ActiveBlock::peak ? z[next_peak++] : 1.0;
+      start.u.segment(at, n) = alpha * weight * block.direction;
+      start.share[b] = alpha * weight;
+    }
+    at += n;
+  }
+  return start;
+}
+
+// [B_b^T ...] (m x dual rows), sparse; with `tangent_shares`, the corrections' weighted,
+// tangential version: delta_b = s_b^2 T_b B_b zeta, where T_b = I - e e^T keeps |u_b| = |alpha w e
+// + delta_b| second order in delta_b, and s_b (the block's share of its budget) spreads it by room.
+Eigen::SparseMatrix<double> stacked_maps(const std::vector<ActiveBlock>& blocks, Index m, Index dual_rows,
+                                         const std::vector<double>* tangent_shares) {
+  std::vector<Eigen::Triplet<double>> entries;
+  Index offset = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const ActiveBlock& block = blocks[b];
+    const Index n = block.map->rows();
+    Matrix part = block.map->leftCols(m).transpose();  // m x n
+    if (tangent_shares) {
+      if (block.kind != ActiveBlock::kink) part -= (part * block.direction) * block.direction.transpose();
+      part *= (*tangent_shares)[b];
+    }
+    for (Index r = 0; r < n; ++r)
+      for (Index i = 0; i < m; ++i)
+        if (part(i, r) != 0) entries.emplace_back(i, offset + r, part(i, r));
+    offset += n;
+  }
+  Eigen::SparseMatrix<double> result(m, dual_rows);
+  result.setFromTriplets(entries.begin(), entries.end());
+  return result;
+}
+
+// The least-norm delta = G^T zeta with Bt delta = -residual, (G G^T) zeta = -residual, for G =
+// stacked_maps (plain, or tangential: then delta = S G^T zeta). Empty when the system cannot be
+// factorised.
+std::optional<Vector> least_norm_correction(const std::vector<ActiveBlock>& blocks, const Eigen::SparseMatrix<double>& G,
+                                            const Vector& residual, const std::vector<double>* tangent_shares) {
+  const Index m = G.rows();
+  Eigen::SparseMatrix<double> normal = G * G.transpose();
+  // A tiny shift keeps CHOLMOD going where no block moves a variable; the residual check catches it.
+  const double shift = 1e-14 * std::max(1.0, normal.diagonal().cwiseAbs().maxCoeff());
+  for (Index i = 0; i < m; ++i) normal.coeffRef(i, i) += shift;
+  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky;  // small: no BLAS, no threads
+  // A system that is not positive definite is an expected outcome here (info() says so), not
+  // something CHOLMOD should print to the user's terminal.
+  cholesky.cholmod().print = 0;
+  cholesky.compute(normal);
+  if (cholesky.info() != Eigen::Success) return std::nullopt;
+  Vector delta = G.transpose() * Vector(cholesky.solve(Vector(-residual)));
+  if (tangent_shares) {
+    Index at = 0;
     for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const ActiveBlock& block = blocks[b];
-      const Index n = block.map->rows();
-      if (block.kind == ActiveBlock::kink) {
-        base.segment(at, n) = weight(block) * v.segment(free_at, n);
-        block_scale[b] = weight(block);
-        free_at += n;
-      } else {
-        const double alpha = block.kind == ActiveBlock::peak ? z[static_cast<Index>(next_peak++)] : 1.0;
-        base.segment(at, n) = alpha * weight(block) * block.direction;
-        block_scale[b] = alpha * weight(block);
-      }
-      at += n;
+      delta.segment(at, blocks[b].map->rows()) *= (*tangent_shares)[b];
+      at += blocks[b].map->rows();
     }
   }
-  // Bt = [B_b^T ...] (m x dual rows), sparse, and the corrections' weighted, tangential version.
-  const auto stacked = [&](bool tangent) {
-    std::vector<Eigen::Triplet<double>> entries;
-    Index offset = 0;
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const ActiveBlock& block = blocks[b];
-      const Index n = block.map->rows();
-      Matrix part = block.map->leftCols(m).transpose();  // m x n
-      if (tangent) {
-        // delta_b = s_b^2 T_b B_b zeta: T_b = I - e e^T keeps |u_b| = |alpha w e + delta_b| second
-        // order in delta_b, and s_b (the block's share of its budget) spreads it by room.
-        if (block.kind != ActiveBlock::kink) part -= (part * block.direction) * block.direction.transpose();
-        part *= block_scale[b];
-      }
-      for (Index r = 0; r < n; ++r)
-        for (Index i = 0; i < m; ++i)
-          if (part(i, r) != 0) entries.emplace_back(i, offset + r, part(i, r));
-      offset += n;
-    }
-    Eigen::SparseMatrix<double> result(m, dual_rows);
-    result.setFromTriplets(entries.begin(), entries.end());
-    return result;
-  };
-  const Eigen::SparseMatrix<double> Bt = stacked(false);
-  const Vector gradient = Bt * base;  // of the minorant at the point, for the chosen subgradient
+  return delta;
+}
+
+// The bound from the dual point u (its blocks, Bt = stacked_maps) and the active constraints'
+// multipliers nu: the dual equality's remainder goes to the multipliers of finite variable
+// bounds, active or not (still dual feasible, at a cost of |e_i| |bound| in the bound: the
+// rigorous-bound device of Neumaier and Shcherbina); then a common scaling into the norm budgets
+// sum_j |u_kj| <= w_k (the dual equality is homogeneous). `point` brings the KKT residuals.
+DualPoint dual_bound(const Problem& problem, const std::vector<NormTerm>& terms, const ActiveBlocks& blocks,
+                     const std::vector<ActiveConstraint>& active, const Vector& nu, const Eigen::SparseMatrix<double>& Bt,
+                     const Vector& u, double relative_to, DualPoint point) {
+  const Index m = Bt.rows();
+  Vector equality = Bt * u;
+  for (std::size_t a = 0; a < active.size(); ++a) equality += nu[static_cast<Index>(a)] * active[a].normal;
+  double dual = 0;
+  for (Index i = 0; i < m; ++i) {
+    const double e = equality[i];
+    const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
+    if (e == 0 || !std::isfinite(limit)) continue;
+    dual += e * limit;  // nu = |e| on x_i >= lower (e > 0) or on x_i <= upper (e < 0)
+    equality[i] = 0;
+  }
+  std::vector<double> used(terms.size(), 0.0);
+  Index at = 0;
+  for (const ActiveBlock& block : blocks.blocks) {
+    const auto part = u.segment(at, block.map->rows());
+    used[static_cast<std::size_t>(block.term)] += part.norm();
+    dual += part.dot(block.map->col(m));
+    at += block.map->rows();
+  }
+  for (std::size_t a = 0; a < active.size(); ++a) dual -= nu[static_cast<Index>(a)] * active[a].bound;
+  double scale_down = 1;
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    if (blocks.per_term[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
+  point.bound = dual / scale_down;
+  point.residual = equality.cwiseAbs().maxCoeff() / relative_to;
+  return point;
+}
+
+// The dual point at y (see the comment at the top): the stationarity fit of u = w e (a term's
+// single active block), u = alpha w e (alpha >= 0 summing to 1 over the active blocks of a peak),
+// u = w v free (the blocks of a kink: any subgradient) and nu >= 0, by partly_nonnegative_least_squares; then the
+// least-norm correction of u that makes the dual equality hold (CHOLMOD), the rest of it onto the
+// multipliers of finite variable bounds, and the scaling into the budgets (dual_bound).
+DualPoint build_dual_point(const Problem& problem, const std::vector<NormTerm>& terms,
+                           const std::vector<std::vector<double>>& norms, const std::vector<ActiveConstraint>& active,
+                           const Vector& y, double objective, Tolerances tolerances) {
+  const Index m = problem.model_variable_count();
+  const ActiveBlocks blocks = active_blocks(terms, norms, y, objective, tolerances);
+  const StationaritySystem system = stationarity_system(terms, blocks.blocks, active, m);
+  const PartlyNonnegativeFit fit = partly_nonnegative_least_squares(system.nonnegative, system.free, system.target);
+  const Vector nu = fit.nonnegative.tail(static_cast<Index>(active.size()));
+  const DualStart start = dual_start(terms, blocks.blocks, fit.nonnegative, fit.free);
+
+  const Index dual_rows = start.u.size();
+  const Eigen::SparseMatrix<double> Bt = stacked_maps(blocks.blocks, m, dual_rows, nullptr);
+  const Vector gradient = Bt * start.u;  // of the minorant at the point, for the chosen subgradient
   Vector residual = gradient;
+  DualPoint point;
   for (std::size_t a = 0; a < active.size(); ++a) {
-    const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
-    residual += nu * active[a].normal;
-    point.complementarity += nu * (active[a].bound - active[a].normal.dot(y.head(m)));
+    residual += nu[static_cast<Index>(a)] * active[a].normal;
+    point.complementarity += nu[static_cast<Index>(a)] * (active[a].bound - active[a].normal.dot(y.head(m)));
   }
   const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
   point.stationarity = residual.cwiseAbs().maxCoeff() / relative_to;
 
-  // A least-norm correction delta with Bt delta = -residual: delta = G^T zeta, (G G^T) zeta =
-  // -residual, G = Bt (plain) or its tangential, weighted version (then delta = S G^T zeta).
-  // Empty when the system cannot be factorised.
-  const auto correction = [&](bool tangent) -> std::optional<Vector> {
-    const Eigen::SparseMatrix<double> G = tangent ? stacked(true) : Bt;
-    Eigen::SparseMatrix<double> normal = G * G.transpose();
-    // A tiny shift keeps CHOLMOD going where no block moves a variable; the residual check catches it.
-    const double shift = 1e-14 * std::max(1.0, normal.diagonal().cwiseAbs().maxCoeff());
-    for (Index i = 0; i < m; ++i) normal.coeffRef(i, i) += shift;
-    Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> cholesky;  // small: no BLAS, no threads
-    // A system that is not positive definite is an expected outcome here (info() says so), not
-    // something CHOLMOD should print to the user's terminal.
-    cholesky.cholmod().print = 0;
-    cholesky.compute(normal);
-    if (cholesky.info() != Eigen::Success) return std::nullopt;
-    Vector delta = G.transpose() * Vector(cholesky.solve(Vector(-residual)));
-    if (tangent) {
-      Index at = 0;
-      for (std::size_t b = 0; b < blocks.size(); ++b) {
-        delta.segment(at, blocks[b].map->rows()) *= block_scale[b];
-        at += blocks[b].map->rows();
-      }
-    }
-    return delta;
-  };
-  // The bound from u = base + delta: the dual equality's remainder goes to the multipliers of
-  // finite variable bounds, active or not (still dual feasible, at a cost of |e_i| |bound| in the
-  // bound: the rigorous-bound device of Neumaier and Shcherbina); then a common scaling into the
-  // norm budgets sum_j |u_kj| <= w_k (the dual equality is homogeneous).
-  const auto bound_with = [&](const Vector& delta) {
-    const Vector u = base + delta;
-    Vector equality = Bt * u;
-    for (std::size_t a = 0; a < active.size(); ++a) equality += z[static_cast<Index>(peak_blocks.size() + a)] * active[a].normal;
-    double dual = 0;
-    for (Index i = 0; i < m; ++i) {
-      const double e = equality[i];
-      const double limit = e > 0 ? problem.lower()[i] : problem.upper()[i];
-      if (e == 0 || !std::isfinite(limit)) continue;
-      dual += e * limit;  // nu = |e| on x_i >= lower (e > 0) or on x_i <= upper (e < 0)
-      equality[i] = 0;
-    }
-    std::vector<double> used(terms.size(), 0.0);
-    Index at = 0;
-    for (const ActiveBlock& block : blocks) {
-      const auto part = u.segment(at, block.map->rows());
-      used[static_cast<std::size_t>(block.term)] += part.norm();
-      dual += part.dot(block.map->col(m));
-      at += block.map->rows();
-    }
-    for (std::size_t a = 0; a < active.size(); ++a) dual -= z[static_cast<Index>(peak_blocks.size() + a)] * active[a].bound;
-    double scale_down = 1;
-    for (std::size_t k = 0; k < terms.size(); ++k)
-      if (term_blocks[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
-    DualPoint result = point;
-    result.bound = dual / scale_down;
-    result.residual = equality.cwiseAbs().maxCoeff() / relative_to;
-    return result;
-  };
   // Three valid bounds; the largest counts. A correction is needed where variables are unbounded,
   // but through weakly moving directions it can cost more than the bounds do.
-  DualPoint best = bound_with(Vector::Zero(dual_rows));
-  for (const bool tangent : {true, false})
-    if (const std::optional<Vector> delta = correction(tangent)) best = better(best, bound_with(*delta));
+  DualPoint best = dual_bound(problem, terms, blocks, active, nu, Bt, start.u, relative_to, point);
+  for (const bool tangent : {true, false}) {
+    const std::vector<double>* shares = tangent ? &start.share : nullptr;
+    const Eigen::SparseMatrix<double> G = tangent ? stacked_maps(blocks.blocks, m, dual_rows, shares) : Bt;
+    if (const std::optional<Vector> delta = least_norm_correction(blocks.blocks, G, residual, shares))
+      best = better(best, dual_bound(problem, terms, blocks, active, nu, Bt, start.u + *delta, relative_to, point));
+  }
   return best;
 }
 
@@ -703,18 +761,8 @@ Certificate certify_large(const Problem& problem, const ComposedObjective& objec
     for (const double kink : {0.0, 1e-6, 1e-4})
       best = better(best, large_dual_point(problem, objective.map(), objective.offset(), terms, norms, active, row_of,
                                            y, x, c.objective, {activity, kink}));
-  c.stationarity = best.stationarity;
-  c.complementarity = best.complementarity;
-  c.dual_residual = best.residual;
-  if (!(best.residual <= kRoundOff)) {
-    c.reason = fmt::format("no dual-feasible point near this one (dual residual {:.1e}: a variable without a finite "
-                           "bound on one side moves the reactions at this point)", c.dual_residual);
-    return c;
-  }
-  c.lower_bound = best.bound;
-  c.gap = (c.objective - c.lower_bound) / std::max(1.0, std::abs(c.objective));
-  c.available = true;
-  return c;
+  return with_bound(c, best, best,
+                    "a variable without a finite bound on one side moves the reactions at this point");
 }
 
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x) {
@@ -772,18 +820,7 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
   DualPoint best = at_point;
   for (const double kink : {1e-6, 1e-4})
     if (const std::optional<Vector> polished = polish(terms, active, y, kink)) best = better(best, best_at(*polished));
-  c.stationarity = at_point.stationarity;
-  c.complementarity = at_point.complementarity;
-  c.dual_residual = best.residual;
-  if (!(best.residual <= kRoundOff)) {
-    c.reason = fmt::format("no dual-feasible point near this one (dual residual {:.1e}: some design direction moves "
-                           "no reaction and no bound holds it)", c.dual_residual);
-    return c;
-  }
-  c.lower_bound = best.bound;
-  c.gap = (c.objective - c.lower_bound) / std::max(1.0, std::abs(c.objective));
-  c.available = true;
-  return c;
+  return with_bound(c, at_point, best, "some design direction moves no reaction and no bound holds it");
 }
 
 }  // namespace cfw

@@ -48,4 +48,16 @@ Vector nonnegative_least_squares(const Matrix& K, const Vector& h) {
   return z;
 }
 
+PartlyNonnegativeFit partly_nonnegative_least_squares(const Matrix& K, const Matrix& F, const Vector& h) {
+  if (F.cols() == 0) return {K.cols() > 0 ? nonnegative_least_squares(K, h) : Vector(), Vector()};
+  const Eigen::CompleteOrthogonalDecomposition<Matrix> free_fit(F);
+  Matrix K_projected = K;
+  if (K.cols() > 0) K_projected -= F * free_fit.solve(K);  // Eigen binds a null reference solving for no columns
+  const Vector h_projected = h - F * free_fit.solve(h);
+  PartlyNonnegativeFit fit;
+  fit.nonnegative = K.cols() > 0 ? nonnegative_least_squares(K_projected, h_projected) : Vector();
+  fit.free = free_fit.solve(Vector(h - K * fit.nonnegative));
+  return fit;
+}
+
 }  // namespace cfw
