@@ -1,12 +1,10 @@
 // Point-set models: every link's mass is a set of point masses at fixed positions in its frame
 // L_i (F_{i+1} in standard DH), and the design variables are those masses. The cloud plugin is
-// the general case (positions from a file); eightpoint and fourpoint are clouds whose positions
-// are constructed from the link's own inertia. The unit-point parameters are also used by the
-// counterweight plugin.
+// the general case (positions from a file); sevenpoint, eightpoint and fourpoint are clouds whose
+// positions are constructed from the link's own inertia. The unit-point parameters are also used
+// by the counterweight plugin.
 //
-// Header-only, so that each plugin .so carries its own (hidden) copy. The sevenpoint plugin has
-// the same mathematics in its own source; all of this could move to the kernel
-// (e.g. cfw/point_masses.hpp) and sevenpoint become one more PointSetModel.
+// Header-only, so that each plugin .so carries its own (hidden) copy.
 #pragma once
 
 #include <cfw/error.hpp>
@@ -96,6 +94,20 @@ inline Vector3 box_half_sides(const std::string& plugin, const Link& link, const
   return squared.cwiseSqrt();
 }
 
+// The vertices (s_x h_x, s_y h_y, s_z h_z) of every link's box (box_half_sides, about O_{i+1}), one
+// per sign triple, in the order of `signs`.
+template <std::size_t N>
+std::vector<std::vector<Vector3>> box_vertices(const std::string& plugin, const Robot& robot,
+                                               const std::array<std::array<int, 3>, N>& signs) {
+  std::vector<std::vector<Vector3>> points;
+  for (const Link& link : robot.links) {
+    const Vector3 half = box_half_sides(plugin, link, inertia_about_origin(link_parameters(link.mass, link.com, link.inertia_com)));
+    auto& vertices = points.emplace_back();
+    for (const auto& s : signs) vertices.emplace_back(s[0] * half.x(), s[1] * half.y(), s[2] * half.z());
+  }
+  return points;
+}
+
 // The options every point-set model shares.
 inline std::vector<OptionSpec> mass_options() {
   return {{"nonnegative", OptionType::boolean, "false",
@@ -169,7 +181,7 @@ class PointSetModel : public Model {
       p.linear.matrix.block(i, first_[i], 1, k).setOnes();
       p.linear.lower[i] = mass_min_factor_ * link.mass;
       p.linear.upper[i] = mass_max_factor_ * link.mass;
-      p.linear.names.push_back(fmt::format("{} total mass", link.name));
+      p.linear.names.push_back(total_mass_name(link));
       for (Index j = 0; j < k; ++j) p.variable_names.push_back(fmt::format("{}.m{}", link.name, j + 1));
     }
     p.map = map.sparseView();
@@ -191,6 +203,8 @@ class PointSetModel : public Model {
   virtual std::string describe_points(Index link) const {
     return fmt::format("its {} points", positions_.at(static_cast<std::size_t>(link)).size());
   }
+  // The name of link's total-mass constraint in reports.
+  virtual std::string total_mass_name(const Link& link) const { return fmt::format("{} total mass", link.name); }
   const std::string& plugin() const { return plugin_; }
 
  private:

@@ -38,14 +38,7 @@ class EightPointModel final : public cfw::point_set::PointSetModel {
 
  private:
   std::vector<std::vector<cfw::Vector3>> positions(const cfw::Robot& robot) override {
-    std::vector<std::vector<cfw::Vector3>> points;
-    for (const cfw::Link& link : robot.links) {
-      const auto parameters = cfw::link_parameters(link.mass, link.com, link.inertia_com);
-      const cfw::Vector3 half = cfw::point_set::box_half_sides("eightpoint", link, cfw::inertia_about_origin(parameters));
-      auto& vertices = points.emplace_back();
-      for (const auto& s : kVertexSigns) vertices.emplace_back(s[0] * half.x(), s[1] * half.y(), s[2] * half.z());
-    }
-    return points;
+    return cfw::point_set::box_vertices("eightpoint", robot, kVertexSigns);
   }
 };
 
