@@ -717,14 +717,70 @@ Certificate certify_large(const Problem& problem, const ComposedObjective& objec
   return c;
 }
 
+namespace {
+
+// Whether the box and the disjoint linear rows alone bound the model variables (and the problem
+// has no other linear rows): then the minimum of any linear function over them is finite, so the
+// exact bound of certify_large always exists and is tight near the optimum. A variable with an
+// infinite side must lie in a disjoint row that stops it there: every such member pulls the row
+// the same way (a_j times its free direction of one sign) and that side of the row is finite.
+bool bounded_by_box_and_disjoint_rows(const Problem& problem) {
+  const Index m = problem.model_variable_count();
+  const std::vector<Index> row_of = disjoint_rows(problem);
+  for (Index r = 0; r < problem.linear_count(); ++r)
+    for (Index i = 0; i < m; ++i)
+      if (problem.linear_matrix()(r, i) != 0 && row_of[static_cast<std::size_t>(i)] != r) return false;  // overlapping
+  std::vector<int> pull(static_cast<std::size_t>(problem.linear_count()), 0);  // +1, -1: the side that must be finite
+  for (Index i = 0; i < m; ++i) {
+    const bool lower = std::isfinite(problem.lower()[i]), upper = std::isfinite(problem.upper()[i]);
+    if (lower && upper) continue;
+    const Index r = row_of[static_cast<std::size_t>(i)];
+    if (r < 0 || (!lower && !upper)) return false;
+    const int side = (problem.linear_matrix()(r, i) > 0) == lower ? 1 : -1;
+    int& row_pull = pull[static_cast<std::size_t>(r)];
+    if (row_pull == -side) return false;
+    row_pull = side;
+  }
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const int side = pull[static_cast<std::size_t>(r)];
+    if ((side > 0 && !std::isfinite(problem.linear_upper()[r])) || (side < 0 && !std::isfinite(problem.linear_lower()[r])))
+      return false;
+  }
+  return true;
+}
+
+// Of two certificates at the same point (both bounds valid), the one with the larger bound.
+Certificate tighter(const Certificate& a, const Certificate& b) {
+  if (a.available != b.available) return a.available ? a : b;
+  return a.lower_bound >= b.lower_bound ? a : b;
+}
+
+}  // namespace
+
+Certificate certify_dense(const Problem& problem, const Objective& objective, const VectorRef& x);
+
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x) {
+  const Index m = problem.model_variable_count();
+  const auto* composed = dynamic_cast<const ComposedObjective*>(&objective);
+  // A composed objective on a bounded box and disjoint rows (the density and non-negative point
+  // models) gets the exact bound over phi at every size; the dense construction below only where
+  // that does not certify (it polishes the point) and the model is small enough for it.
+  if (composed && (m > kLargeCertificate || bounded_by_box_and_disjoint_rows(problem))) {
+    Certificate c;
+    c.primal_infeasibility = problem.constraint_violation(x);
+    c.objective = problem.objective(x);
+    Certificate exact = certify_large(problem, *composed, x, c);
+    if (m > kLargeCertificate || exact.certified()) return exact;
+    return tighter(exact, certify_dense(problem, objective, x));
+  }
+  return certify_dense(problem, objective, x);
+}
+
+// The dense construction (build_dual_point), in the model variables.
+Certificate certify_dense(const Problem& problem, const Objective& objective, const VectorRef& x) {
   Certificate c;
   const Index m = problem.model_variable_count();
   c.primal_infeasibility = problem.constraint_violation(x);
-  if (const auto* composed = dynamic_cast<const ComposedObjective*>(&objective); composed && m > kLargeCertificate) {
-    c.objective = problem.objective(x);
-    return certify_large(problem, *composed, x, c);
-  }
   const std::vector<NormTerm> terms = objective.certificate_terms(x);
   // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
   c.objective = problem.objective(x);
