@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 namespace cfw::cli {
@@ -48,14 +49,24 @@ void declare_density_outputs(OutputTransaction& outputs, const InputOptions& inp
   if (figures) plot::declare_figures(outputs, *figures, density_output::figure_stems(robot), "--plot");
 }
 
-// The density figures, drawn before anything is written; an error when the model has no field.
+// --density-out needs a model with a density field: asked before the solve (the model's field at
+// its start point), so that a run is not spent on outputs that cannot be written.
+void check_density_model(const PluginRegistry& registry, const InputOptions& input, const OptimizationRequest& request) {
+  if (input.density_directory.empty()) return;
+  const std::shared_ptr<Model> model = registry.create_model(request.model, request.model_options);
+  const Parametrisation parametrisation = model->parametrise(request.robot);
+  if (!model->density_field(parametrisation.start, 0))
+    throw InputError(
+        fmt::format("--density-out: model {} gives no density field (the density model does)", request.model));
+}
+
+// The density figures, drawn before anything is written.
 std::optional<plot::Figures> density_outputs(const InputOptions& input, const std::optional<plot::Options>& figures,
                                              const OptimizationRequest& request, const OptimizationResult& result) {
   if (input.density_directory.empty()) return std::nullopt;
   for (const LinkDesign& link : result.links)
     if (!link.density)
-      throw InputError(
-          fmt::format("--density-out: model {} gives no density field (the density model does)", request.model));
+      throw PluginError(fmt::format("model {} gave a density field at its start but none for its design", request.model));
   if (!figures) return std::nullopt;
   return plot::Figures(density_output::drawing(request.robot, result), *figures);
 }
@@ -192,6 +203,7 @@ int run_command(const RunArguments& run) {
   declare_outputs(outputs, input, figure_request, {"original.csv", "optimized.csv"});
   declare_density_outputs(outputs, input, figure_request, request.robot);
   outputs.prepare();
+  check_density_model(registry, input, request);
 
   std::optional<Watchdog> watchdog;  // disarmed before any output is written
   if (run.time_limit > 0)
