@@ -340,3 +340,44 @@ TEST_CASE("certificate: the kernel refuses certificate terms that break their co
   CHECK(cli.output.find("objective wrong_certificate") != std::string::npos);
   CHECK(cli.output.find("certified") == std::string::npos);
 }
+
+TEST_CASE("certificate: a mid-size density model (1260 voxels, below kLargeCertificate) is certified by the exact bound, which stays below the optimum elsewhere") {
+  // Between a few hundred and kLargeCertificate variables the dense construction found no bound
+  // in minutes (PUMA, paper box, 0.1 m: 54 s, uncertified); a bounded box with disjoint mass rows
+  // gets the exact bound over phi at every size.
+  const OptionAssignments options{{"region", "paper_box"}, {"resolution", "0.08"}};
+  OptimizationRequest request = test::paper_request("density", "rms", "ipopt");
+  request.model_options = options;
+  const OptimizationResult optimum = optimize(PluginRegistry(), request);
+  INFO(optimum.certificate.describe());
+  REQUIRE(is_success(optimum.summary.status));
+  const Index variables = optimum.summary.x.size();
+  CHECK(variables > 1000);
+  CHECK(variables <= kLargeCertificate);
+  CHECK(optimum.certificate.certified());
+  CHECK(optimum.certificate.gap <= kCertifiedGap);
+  const double z = optimum.optimized_objective;
+  CHECK(optimum.certificate.lower_bound <= z * (1 + 1e-9));
+
+  // At feasible points that are not optimal (the start, and random voxel masses of 1 to 2 times
+  // the start's, within the mass rows) the bound is below the optimum and the gap large.
+  const Robot robot = default_robot();
+  const Regressor regressor(robot, request.trajectory);
+  const Parametrisation p = PluginRegistry().create_model("density", options)->parametrise(robot);
+  auto objective = PluginRegistry().create_objective("rms", {});
+  objective->use_factory(Factory());
+  objective = test::composed(objective, regressor, p);
+  const Problem problem(p, *objective);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(1, 2);
+  for (int trial = 0; trial < 2; ++trial) {
+    const Vector x = trial == 0 ? p.start : Vector(p.start.cwiseProduct(Vector::NullaryExpr(p.start.size(), [&] { return u(rng); })));
+    REQUIRE(problem.constraint_violation(x) <= 1e-12);
+    const Certificate c = certify(problem, *objective, x);
+    INFO("trial " << trial << ": " << c.describe());
+    CHECK(c.available);
+    CHECK(c.lower_bound <= z * (1 + 1e-9));
+    CHECK(c.objective > z * (1 + 1e-3));
+    CHECK_FALSE(c.certified());
+  }
+}

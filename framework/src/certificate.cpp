@@ -755,6 +755,10 @@ Certificate tighter(const Certificate& a, const Certificate& b) {
   return a.lower_bound >= b.lower_bound ? a : b;
 }
 
+// Up to this many variables a bounded model whose exact bound does not certify also gets the
+// dense construction.
+constexpr Index kDenseFallback = 300;
+
 }  // namespace
 
 Certificate certify_dense(const Problem& problem, const Objective& objective, const VectorRef& x);
@@ -763,14 +767,17 @@ Certificate certify(const Problem& problem, const Objective& objective, const Ve
   const Index m = problem.model_variable_count();
   const auto* composed = dynamic_cast<const ComposedObjective*>(&objective);
   // A composed objective on a bounded box and disjoint rows (the density and non-negative point
-  // models) gets the exact bound over phi at every size; the dense construction below only where
-  // that does not certify (it polishes the point) and the model is small enough for it.
+  // models) gets the exact bound over phi at every size (no dense matrix over the variables). The
+  // dense construction is kept for general rows, unbounded (signed) variables and objectives that
+  // are not composed, and where the exact bound does not certify a small model: it polishes the
+  // point, which kinks need (torque on the point models), and costs little there (it is cubic
+  // in the variables: 892 took minutes).
   if (composed && (m > kLargeCertificate || bounded_by_box_and_disjoint_rows(problem))) {
     Certificate c;
     c.primal_infeasibility = problem.constraint_violation(x);
     c.objective = problem.objective(x);
     Certificate exact = certify_large(problem, *composed, x, c);
-    if (m > kLargeCertificate || exact.certified()) return exact;
+    if (exact.certified() || m > kDenseFallback) return exact;
     return tighter(exact, certify_dense(problem, objective, x));
   }
   return certify_dense(problem, objective, x);
