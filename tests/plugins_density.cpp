@@ -298,3 +298,45 @@ TEST_CASE("density: a run on a real arm writes the fields, figures and URDF, rea
   CHECK(model != nullptr);
   if (model) mj_deleteModel(model);
 }
+
+TEST_CASE("density: the UR5's link cylinders (data/robots/ur5.yaml geometry:) hold its stated inertias, and its density design is certified and read back") {
+  const std::string robot = test::source_path("data/robots/ur5.yaml");
+  // Each cylinder is centred on the published COM with ur_description's radius and length, which
+  // give the file's inertia: so it fits (the grid reproduces it with non-negative masses).
+  const test::CommandResult original = test::run_cli("analyze --robot '" + robot + "'");
+  INFO(original.output);
+  REQUIRE(original.exit_code == 0);
+  for (const char* link : {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3"})
+    CHECK(original.output.find(std::string("  ") + link + ": 1 shape (geometry:)") != std::string::npos);
+  CHECK(original.output.find("inertia fits") != std::string::npos);
+  CHECK(original.output.find("cannot fit") == std::string::npos);
+  CHECK(original.output.find("undecided") == std::string::npos);
+
+  const auto dir = test::fresh_directory("density_ur5");
+  const test::CommandResult run = test::run_cli("run --robot '" + robot +
+                                                "' --model density --model-opt resolution=0.03 --objective rms --solver ipopt "
+                                                "--urdf-out '" + (dir / "d.urdf").string() + "' --output '" +
+                                                (dir / "result.json").string() + "' --quiet");
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json result = test::read_json(dir / "result.json");
+  CHECK(result["solver"]["status"] == "converged");
+  CHECK(result["certificate"]["certified"].get<bool>());
+  CHECK(result["certificate"]["gap"].get<double>() <= kCertifiedGap);
+  const test::CommandResult analyze =
+      test::run_cli("analyze --robot '" + (dir / "d.urdf").string() + "' --output '" + (dir / "analysis.json").string() + "'");
+  INFO(analyze.output);
+  REQUIRE(analyze.exit_code == 0);
+  const nlohmann::json analysis = test::read_json(dir / "analysis.json");
+  for (Index j = 0; j < 6; ++j) {
+    CHECK(analysis["rms"]["force"][j].get<double>() ==
+          doctest::Approx(result["optimized"]["rms"]["force"][j].get<double>()).epsilon(1e-12));
+    CHECK(analysis["rms"]["moment"][j].get<double>() ==
+          doctest::Approx(result["optimized"]["rms"]["moment"][j].get<double>()).epsilon(1e-12));
+  }
+  char error[1000] = "";
+  mjModel* model = mj_loadXML((dir / "d.urdf").string().c_str(), nullptr, error, sizeof error);
+  INFO(error);
+  CHECK(model != nullptr);
+  if (model) mj_deleteModel(model);
+}

@@ -14,6 +14,12 @@
 # frames to the DH frame F_{i+1} (it is stated per link below); products of inertia are zero.
 # (The older ur5.urdf.xacro used other cylinders, among them radius 0.6 m for the three wrist
 # links, presumably a typo for 0.06 m; those are not used here.)
+#
+# Geometry (for models that place material inside each link, `--model density`): each link's
+# ur_description cylinder above (the same radius and length), centred on the published COM with
+# the stated axis, so a uniform density in it has exactly this file's mass, COM and inertia.
+# These are the link sizes ur_description gives for the real arm (physical_parameters.yaml,
+# radius and length per link), not the exact shapes of its housings, which exist only as meshes.
 name: UR5 (Universal Robots DH and masses, ur_description cylinder inertias)
 source: >-
   DH (a, d, alpha) and masses and centres of mass: Universal Robots, "DH Parameters for
@@ -35,6 +41,10 @@ links:
     com: [0, -0.02561, 0.00193]
     # cylinder r = 0.075 m, L = 0.178 m, axis y (= the vertical joint-1 axis, z of the base)
     inertia: {xx: 0.01497235833, yy: 0.01040625, zz: 0.01497235833, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.075, length: 0.178}
+        xyz: [0, -0.02561, 0.00193]
+        rpy: [90, 0, 0]        # axis y
   - name: upper_arm      # link 2, joint 2 (shoulder lift)
     joint: revolute
     a: -0.425            # a2
@@ -44,6 +54,10 @@ links:
     com: [0.2125, 0, 0.11336]
     # cylinder r = 0.06 m, L = 0.425 m (= |a2|), axis x (along the arm)
     inertia: {xx: 0.0151074, yy: 0.1338858354, zz: 0.1338858354, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.06, length: 0.425}
+        xyz: [0.2125, 0, 0.11336]
+        rpy: [0, 90, 0]        # axis x
   - name: forearm        # link 3, joint 3 (elbow)
     joint: revolute
     a: -0.39225          # a3
@@ -55,6 +69,10 @@ links:
     com: [0.15, 0, 0.0265]
     # cylinder r = 0.06 m, L = 0.39225 m (= |a3|), axis x (along the forearm)
     inertia: {xx: 0.004095, yy: 0.03121680352, zz: 0.03121680352, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.06, length: 0.39225}
+        xyz: [0.15, 0, 0.0265]
+        rpy: [0, 90, 0]        # axis x
   - name: wrist_1        # link 4, joint 4
     joint: revolute
     a: 0
@@ -64,6 +82,10 @@ links:
     com: [0, -0.0018, 0.01634]
     # cylinder r = 0.06 m, L = 0.095 m, axis y (= the joint-4 axis)
     inertia: {xx: 0.002013889583, yy: 0.0021942, zz: 0.002013889583, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.06, length: 0.095}
+        xyz: [0, -0.0018, 0.01634]
+        rpy: [90, 0, 0]        # axis y
   - name: wrist_2        # link 5, joint 5
     joint: revolute
     a: 0
@@ -73,6 +95,10 @@ links:
     com: [0, 0.0018, 0.01634]
     # cylinder r = 0.06 m, L = 0.085 m, axis y (= the joint-5 axis)
     inertia: {xx: 0.001831039583, yy: 0.0021942, zz: 0.001831039583, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.06, length: 0.085}
+        xyz: [0, 0.0018, 0.01634]
+        rpy: [90, 0, 0]        # axis y
   - name: wrist_3        # link 6, joint 6 (tool flange)
     joint: revolute
     a: 0
@@ -82,3 +108,6 @@ links:
     com: [0, 0, -0.001159]
     # cylinder r = 0.0375 m, L = 0.0305 m, axis z (= the joint-6 axis)
     inertia: {xx: 8.062475833e-05, yy: 8.062475833e-05, zz: 0.0001321171875, xy: 0, yz: 0, xz: 0}
+    geometry:
+      - cylinder: {radius: 0.0375, length: 0.0305}
+        xyz: [0, 0, -0.001159]
