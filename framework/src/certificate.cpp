@@ -432,7 +432,7 @@ std::vector<Index> disjoint_rows(const Problem& problem) {
 // (weak duality); d is concave and piecewise linear with its kinks at -e_j / a_j, so its maximum
 // is found by bisection on the sorted kinks.
 double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const Vector& upper, double row_lower,
-                   double row_upper, double zero, double& residual) {
+                   double row_upper, double zero, double& residual, double& multiplier) {
   const double infinity = std::numeric_limits<double>::infinity();
   // The domain [from, to] where d is finite: e_j + lambda a_j must not pull t_j to an infinite bound.
   double from = std::isfinite(row_lower) ? -infinity : 0.0, to = std::isfinite(row_upper) ? infinity : 0.0;
@@ -444,6 +444,7 @@ double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const 
     if ((up && a[j] > 0) || (down && a[j] < 0)) from = std::max(from, kink);
     if ((up && a[j] < 0) || (down && a[j] > 0)) to = std::min(to, kink);
   }
+  multiplier = 0;
   if (from > to) return -infinity;
   kinks.erase(std::remove_if(kinks.begin(), kinks.end(), [&](double k) { return k < from || k > to; }), kinks.end());
   if (std::isfinite(from)) kinks.push_back(from);
@@ -463,14 +464,17 @@ double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const 
     if (d(kinks[mid], ignored) < d(kinks[mid + 1], ignored)) low = mid + 1;
     else high = mid;
   }
+  multiplier = kinks[low];
   return d(kinks[low], residual);
 }
 
 // min of e^T x over the model variables' box and the linear rows that row_of marks (each row's
 // multiplier maximised exactly, row_minimum); the other variables over their box alone. Returns
 // -infinity when that minimum is unbounded (beyond `zero`, which goes to `residual`).
+// `multipliers` receives each row's maximising multiplier (0 for the rest).
 double linear_minimum(const Problem& problem, const std::vector<Index>& row_of, const Vector& e, double zero,
-                      double& residual) {
+                      double& residual, Vector& multipliers) {
+  multipliers = Vector::Zero(problem.linear_count());
   const Index m = problem.model_variable_count();
   std::vector<std::vector<Index>> members(static_cast<std::size_t>(problem.linear_count()));
   double total = 0;
@@ -491,7 +495,7 @@ double linear_minimum(const Problem& problem, const std::vector<Index>& row_of, 
                          gather([&](Index i) { return problem.linear_matrix()(r, i); }),
                          gather([&](Index i) { return problem.lower()[i]; }),
                          gather([&](Index i) { return problem.upper()[i]; }), problem.linear_lower()[r],
-                         problem.linear_upper()[r], zero, residual);
+                         problem.linear_upper()[r], zero, residual, multipliers[r]);
   }
   return total;
 }
@@ -584,19 +588,34 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
   }
   dual += g_phi.dot(offset);
   const Vector gradient = map.transpose() * g_phi;  // of the minorant at the point, over x
-  // The fitted multipliers: all of them for the KKT residuals reported; in the bound only those
-  // of rows that overlap others (the disjoint rows' multipliers are maximised exactly below).
-  Vector kkt_equality = gradient, equality = gradient;
+  // The fitted multipliers of rows that overlap others; the disjoint rows' multipliers are
+  // maximised exactly below, and the KKT residuals reported use those.
+  Vector equality = gradient;
   DualPoint point;
+  const auto disjoint = [&](Index row) { return row >= 0 && std::find(row_of.begin(), row_of.end(), row) != row_of.end(); };
   for (std::size_t a = 0; a < active.rows.size(); ++a) {
+    if (disjoint(active.rows[a].row)) continue;
     const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
-    kkt_equality += nu * active.rows[a].normal;
     point.complementarity += nu * (active.rows[a].bound - active.rows[a].normal.dot(x.head(m)));
-    if (active.rows[a].row >= 0 && std::find(row_of.begin(), row_of.end(), active.rows[a].row) != row_of.end()) continue;
     equality += nu * active.rows[a].normal;
     dual -= nu * active.rows[a].bound;
   }
   const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
+  // The rest of the dual equality, E^T x, is bounded below by its exact minimum over the box and
+  // the disjoint rows (f(x) >= f(x^) + g^T (x - x^) for the minorant's gradient g at x^, when u is
+  // its gradient: the Frank-Wolfe bound), which needs no correction of u.
+  double residual = 0;
+  Vector row_multipliers;
+  dual += linear_minimum(problem, row_of, equality, kRoundOff * relative_to, residual, row_multipliers);
+  Vector kkt_equality = equality;
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const double lambda = row_multipliers[r];
+    if (lambda == 0) continue;
+    const Vector row = problem.linear_matrix().row(r).head(m).transpose();
+    kkt_equality += lambda * row;
+    const double ax = row.dot(x.head(m));
+    point.complementarity += lambda > 0 ? lambda * (problem.linear_upper()[r] - ax) : -lambda * (problem.linear_lower()[r] - ax);
+  }
   // KKT: free variables need a zero remainder, those at a bound one of the sign its multiplier takes.
   double kkt = 0;
   for (Index i = 0; i < m; ++i) {
@@ -604,11 +623,6 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
     kkt = std::max(kkt, side == 0 ? std::abs(kkt_equality[i]) : std::max(0.0, side * kkt_equality[i]));
   }
   point.stationarity = kkt / relative_to;
-  // The rest of the dual equality, E^T x, is bounded below by its exact minimum over the box and
-  // the disjoint rows (f(x) >= f(x^) + g^T (x - x^) for the minorant's gradient g at x^, when u is
-  // its gradient: the Frank-Wolfe bound), which needs no correction of u.
-  double residual = 0;
-  dual += linear_minimum(problem, row_of, equality, kRoundOff * relative_to, residual);
   double scale_down = 1;
   for (std::size_t k = 0; k < terms.size(); ++k)
     if (used[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
