@@ -490,7 +490,7 @@ std::vector<Index> disjoint_rows(const Problem& problem) {
 // (weak duality); d is concave and piecewise linear with its kinks at -e_j / a_j, so its maximum
 // is found by bisection on the sorted kinks.
 double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const Vector& upper, double row_lower,
-                   double row_upper, double zero, double& residual) {
+                   double row_upper, double zero, double& residual, double& multiplier) {
   const double infinity = std::numeric_limits<double>::infinity();
   // The domain [from, to] where d is finite: e_j + lambda a_j must not pull t_j to an infinite bound.
   double from = std::isfinite(row_lower) ? -infinity : 0.0, to = std::isfinite(row_upper) ? infinity : 0.0;
@@ -502,6 +502,7 @@ double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const 
     if ((up && a[j] > 0) || (down && a[j] < 0)) from = std::max(from, kink);
     if ((up && a[j] < 0) || (down && a[j] > 0)) to = std::min(to, kink);
   }
+  multiplier = 0;
   if (from > to) return -infinity;
   kinks.erase(std::remove_if(kinks.begin(), kinks.end(), [&](double k) { return k < from || k > to; }), kinks.end());
   if (std::isfinite(from)) kinks.push_back(from);
@@ -521,14 +522,17 @@ double row_minimum(const Vector& e, const Vector& a, const Vector& lower, const 
     if (d(kinks[mid], ignored) < d(kinks[mid + 1], ignored)) low = mid + 1;
     else high = mid;
   }
+  multiplier = kinks[low];
   return d(kinks[low], residual);
 }
 
 // min of e^T x over the model variables' box and the linear rows that row_of marks (each row's
 // multiplier maximised exactly, row_minimum); the other variables over their box alone. Returns
 // -infinity when that minimum is unbounded (beyond `zero`, which goes to `residual`).
+// `multipliers` receives each row's maximising multiplier (0 for the rest).
 double linear_minimum(const Problem& problem, const std::vector<Index>& row_of, const Vector& e, double zero,
-                      double& residual) {
+                      double& residual, Vector& multipliers) {
+  multipliers = Vector::Zero(problem.linear_count());
   const Index m = problem.model_variable_count();
   std::vector<std::vector<Index>> members(static_cast<std::size_t>(problem.linear_count()));
   double total = 0;
@@ -549,7 +553,7 @@ double linear_minimum(const Problem& problem, const std::vector<Index>& row_of, 
                          gather([&](Index i) { return problem.linear_matrix()(r, i); }),
                          gather([&](Index i) { return problem.lower()[i]; }),
                          gather([&](Index i) { return problem.upper()[i]; }), problem.linear_lower()[r],
-                         problem.linear_upper()[r], zero, residual);
+                         problem.linear_upper()[r], zero, residual, multipliers[r]);
   }
   return total;
 }
@@ -642,19 +646,34 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
   }
   dual += g_phi.dot(offset);
   const Vector gradient = map.transpose() * g_phi;  // of the minorant at the point, over x
-  // The fitted multipliers: all of them for the KKT residuals reported; in the bound only those
-  // of rows that overlap others (the disjoint rows' multipliers are maximised exactly below).
-  Vector kkt_equality = gradient, equality = gradient;
+  // The fitted multipliers of rows that overlap others; the disjoint rows' multipliers are
+  // maximised exactly below, and the KKT residuals reported use those.
+  Vector equality = gradient;
   DualPoint point;
+  const auto disjoint = [&](Index row) { return row >= 0 && std::find(row_of.begin(), row_of.end(), row) != row_of.end(); };
   for (std::size_t a = 0; a < active.rows.size(); ++a) {
+    if (disjoint(active.rows[a].row)) continue;
     const double nu = z[static_cast<Index>(peak_blocks.size() + a)];
-    kkt_equality += nu * active.rows[a].normal;
     point.complementarity += nu * (active.rows[a].bound - active.rows[a].normal.dot(x.head(m)));
-    if (active.rows[a].row >= 0 && std::find(row_of.begin(), row_of.end(), active.rows[a].row) != row_of.end()) continue;
     equality += nu * active.rows[a].normal;
     dual -= nu * active.rows[a].bound;
   }
   const double relative_to = std::max(1.0, gradient.cwiseAbs().maxCoeff());
+  // The rest of the dual equality, E^T x, is bounded below by its exact minimum over the box and
+  // the disjoint rows (f(x) >= f(x^) + g^T (x - x^) for the minorant's gradient g at x^, when u is
+  // its gradient: the Frank-Wolfe bound), which needs no correction of u.
+  double residual = 0;
+  Vector row_multipliers;
+  dual += linear_minimum(problem, row_of, equality, kRoundOff * relative_to, residual, row_multipliers);
+  Vector kkt_equality = equality;
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const double lambda = row_multipliers[r];
+    if (lambda == 0) continue;
+    const Vector row = problem.linear_matrix().row(r).head(m).transpose();
+    kkt_equality += lambda * row;
+    const double ax = row.dot(x.head(m));
+    point.complementarity += lambda > 0 ? lambda * (problem.linear_upper()[r] - ax) : -lambda * (problem.linear_lower()[r] - ax);
+  }
   // KKT: free variables need a zero remainder, those at a bound one of the sign its multiplier takes.
   double kkt = 0;
   for (Index i = 0; i < m; ++i) {
@@ -662,11 +681,6 @@ DualPoint large_dual_point(const Problem& problem, const SparseMatrix& map, cons
     kkt = std::max(kkt, side == 0 ? std::abs(kkt_equality[i]) : std::max(0.0, side * kkt_equality[i]));
   }
   point.stationarity = kkt / relative_to;
-  // The rest of the dual equality, E^T x, is bounded below by its exact minimum over the box and
-  // the disjoint rows (f(x) >= f(x^) + g^T (x - x^) for the minorant's gradient g at x^, when u is
-  // its gradient: the Frank-Wolfe bound), which needs no correction of u.
-  double residual = 0;
-  dual += linear_minimum(problem, row_of, equality, kRoundOff * relative_to, residual);
   double scale_down = 1;
   for (std::size_t k = 0; k < terms.size(); ++k)
     if (used[k] > 0) scale_down = std::max(scale_down, used[k] / terms[k].weight);
@@ -765,14 +779,77 @@ Certificate certify_large(const Problem& problem, const ComposedObjective& objec
                     "a variable without a finite bound on one side moves the reactions at this point");
 }
 
+namespace {
+
+// Whether the box and the disjoint linear rows alone bound the model variables (and the problem
+// has no other linear rows): then the minimum of any linear function over them is finite, so the
+// exact bound of certify_large always exists and is tight near the optimum. A variable with an
+// infinite side must lie in a disjoint row that stops it there: every such member pulls the row
+// the same way (a_j times its free direction of one sign) and that side of the row is finite.
+bool bounded_by_box_and_disjoint_rows(const Problem& problem) {
+  const Index m = problem.model_variable_count();
+  const std::vector<Index> row_of = disjoint_rows(problem);
+  for (Index r = 0; r < problem.linear_count(); ++r)
+    for (Index i = 0; i < m; ++i)
+      if (problem.linear_matrix()(r, i) != 0 && row_of[static_cast<std::size_t>(i)] != r) return false;  // overlapping
+  std::vector<int> pull(static_cast<std::size_t>(problem.linear_count()), 0);  // +1, -1: the side that must be finite
+  for (Index i = 0; i < m; ++i) {
+    const bool lower = std::isfinite(problem.lower()[i]), upper = std::isfinite(problem.upper()[i]);
+    if (lower && upper) continue;
+    const Index r = row_of[static_cast<std::size_t>(i)];
+    if (r < 0 || (!lower && !upper)) return false;
+    const int side = (problem.linear_matrix()(r, i) > 0) == lower ? 1 : -1;
+    int& row_pull = pull[static_cast<std::size_t>(r)];
+    if (row_pull == -side) return false;
+    row_pull = side;
+  }
+  for (Index r = 0; r < problem.linear_count(); ++r) {
+    const int side = pull[static_cast<std::size_t>(r)];
+    if ((side > 0 && !std::isfinite(problem.linear_upper()[r])) || (side < 0 && !std::isfinite(problem.linear_lower()[r])))
+      return false;
+  }
+  return true;
+}
+
+// Of two certificates at the same point (both bounds valid), the one with the larger bound.
+Certificate tighter(const Certificate& a, const Certificate& b) {
+  if (a.available != b.available) return a.available ? a : b;
+  return a.lower_bound >= b.lower_bound ? a : b;
+}
+
+// Up to this many variables a bounded model whose exact bound does not certify also gets the
+// dense construction.
+constexpr Index kDenseFallback = 300;
+
+}  // namespace
+
+Certificate certify_dense(const Problem& problem, const Objective& objective, const VectorRef& x);
+
 Certificate certify(const Problem& problem, const Objective& objective, const VectorRef& x) {
+  const Index m = problem.model_variable_count();
+  const auto* composed = dynamic_cast<const ComposedObjective*>(&objective);
+  // A composed objective on a bounded box and disjoint rows (the density and non-negative point
+  // models) gets the exact bound over phi at every size (no dense matrix over the variables). The
+  // dense construction is kept for general rows, unbounded (signed) variables and objectives that
+  // are not composed, and where the exact bound does not certify a small model: it polishes the
+  // point, which kinks need (torque on the point models), and costs little there (it is cubic
+  // in the variables: 892 took minutes).
+  if (composed && (m > kLargeCertificate || bounded_by_box_and_disjoint_rows(problem))) {
+    Certificate c;
+    c.primal_infeasibility = problem.constraint_violation(x);
+    c.objective = problem.objective(x);
+    Certificate exact = certify_large(problem, *composed, x, c);
+    if (exact.certified() || m > kDenseFallback) return exact;
+    return tighter(exact, certify_dense(problem, objective, x));
+  }
+  return certify_dense(problem, objective, x);
+}
+
+// The dense construction (build_dual_point), in the model variables.
+Certificate certify_dense(const Problem& problem, const Objective& objective, const VectorRef& x) {
   Certificate c;
   const Index m = problem.model_variable_count();
   c.primal_infeasibility = problem.constraint_violation(x);
-  if (const auto* composed = dynamic_cast<const ComposedObjective*>(&objective); composed && m > kLargeCertificate) {
-    c.objective = problem.objective(x);
-    return certify_large(problem, *composed, x, c);
-  }
   const std::vector<NormTerm> terms = objective.certificate_terms(x);
   // The gap is that of the objective reported, which the minorant never exceeds on the feasible set.
   c.objective = problem.objective(x);
