@@ -190,8 +190,7 @@ void reaction_pass(const Robot& robot) {
 // One evaluation of the paper's objective by each path, at the same point.
 void direct_evaluation(const PluginRegistry& registry, const Robot& robot, const Trajectory& trajectory) {
   const Prepared p = prepare(registry, robot, trajectory);
-  OptimizationRequest request{robot, trajectory, "sevenpoint", "rms", "", {}, {}, {}, Evaluation::direct};
-  const auto direct = direct_objective(registry, request, p.parametrisation);
+  const auto direct = test::composed(registry.create_objective("rms_direct", {}), *p.regressor, p.parametrisation);
   const Vector& x = p.parametrisation.start;
   const double regressor_value = median_seconds(21, 20000, [&] { sink = sink + p.objective->value(x); });
   const double regressor_both = evaluation_seconds(*p.objective, x);
@@ -204,8 +203,9 @@ void direct_evaluation(const PluginRegistry& registry, const Robot& robot, const
   fmt::print("{:<48} {:>10.3f} us\n", "objective, regressor, " + samples + " samples", 1e6 * regressor_value);
   fmt::print("{:<48} {:>10.3f} ms  ({:.0f}x the regressor's)\n", "objective, direct Newton-Euler, " + samples,
              1e3 * direct_value, direct_value / regressor_value);
-  fmt::print("{:<48} {:>10.3f} ms  ({} variables: {} evaluations; {:.0f}x the regressor's {:.3f} us)\n",
-             "objective + FD gradient, direct, " + samples, 1e3 * direct_both, x.size(), 2 * x.size() + 1,
+  const Index parameters = robot.joint_count() * kLinkParameters;  // rms_direct differentiates in phi
+  fmt::print("{:<48} {:>10.3f} ms  ({} inertial parameters: {} evaluations; {:.0f}x the regressor's {:.3f} us)\n",
+             "objective + FD gradient, direct, " + samples, 1e3 * direct_both, parameters, 2 * parameters + 1,
              direct_both / regressor_both, 1e6 * regressor_both);
   fmt::print("{:<48} {:>10.2e}\n", "|direct - regressor| / regressor, value",
              std::abs(direct->value(x) - p.objective->value(x)) / p.objective->value(x));
@@ -231,15 +231,14 @@ void scaling_samples(const PluginRegistry& registry, const Robot& robot) {
       const Regressor r(robot, trajectory);
       sink = sink + r.row_gram(0, 0)(0, 0);
     });
-    double direct_value = 0;
-    {
-      const OptimizationRequest request{robot, trajectory, "sevenpoint", "rms", "", {}, {}, {}, Evaluation::direct};
-      const auto direct = direct_objective(registry, request, parametrisation);
-      direct_value = median_seconds(samples <= 100000 ? 5 : 3, 1, [&] { sink = sink + direct->value(parametrisation.start); });
-    }
     const double regressor_before = heap_bytes();
     auto regressor = std::make_unique<Regressor>(robot, trajectory);
     const double regressor_heap = heap_bytes() - regressor_before;  // its Gram matrices and its trajectory copy
+    double direct_value = 0;
+    {
+      const auto direct = test::composed(registry.create_objective("rms_direct", {}), *regressor, parametrisation);
+      direct_value = median_seconds(samples <= 100000 ? 5 : 3, 1, [&] { sink = sink + direct->value(parametrisation.start); });
+    }
     const double grams = gram_bytes(*regressor);
     std::shared_ptr<Objective> objective = registry.create_objective("rms", {});
     objective = test::composed(objective, *regressor, parametrisation);

@@ -1,5 +1,6 @@
 cfw_add_plugin(sevenpoint KIND model SOURCES models/sevenpoint/sevenpoint.cpp)
 cfw_add_plugin(rms KIND objective SOURCES objectives/rms/rms.cpp)
+cfw_add_plugin(rms_direct KIND objective SOURCES objectives/rms_direct/rms_direct.cpp)
 cfw_add_plugin(ipopt KIND solver SOURCES solvers/ipopt/ipopt.cpp LIBRARIES PkgConfig::IPOPT)
 cfw_add_plugin(nlopt KIND solver SOURCES solvers/nlopt/nlopt.cpp LIBRARIES PkgConfig::NLOPT)
 cfw_add_plugin(torque KIND objective SOURCES objectives/torque/torque.cpp)

@@ -1,6 +1,6 @@
-// Evaluation::direct (framework/src/direct.cpp): the rms objective recomputed by direct
-// Newton-Euler over every sample, with central finite-difference gradients, against the
-// regressor path (the rms plugin on the Gram matrices).
+// Evaluation::direct, the rms_direct plugin: the rms objective recomputed by direct Newton-Euler
+// over every sample, with central finite-difference gradients, against the regressor path (the
+// rms plugin on the Gram matrices), both composed with the model's map as optimize() does it.
 #include "support.hpp"
 
 #include <cfw/error.hpp>
@@ -36,7 +36,8 @@ Paths make(const Robot& robot, const Trajectory& trajectory, const OptionAssignm
   p.regressor = std::make_unique<Regressor>(robot, trajectory);
   p.regressor_objective = registry.create_objective("rms", objective_options);
   p.regressor_objective = test::composed(p.regressor_objective, *p.regressor, p.parametrisation);
-  p.direct = direct_objective(registry, p.request, p.parametrisation);
+  p.direct = test::composed(registry.create_objective(evaluated_objective(registry, p.request), objective_options),
+                            *p.regressor, p.parametrisation);
   return p;
 }
 
@@ -157,9 +158,15 @@ TEST_CASE("direct: objectives other than rms, and unimplemented options, are ref
   CHECK_THROWS_AS(check_direct_evaluation(registry, request), OptionError);
   request.objective = "rms";
   CHECK_NOTHROW(check_direct_evaluation(registry, request));
+  CHECK(evaluated_objective(registry, request) == "rms_direct");
+  request.evaluation = Evaluation::regressor;
+  CHECK(evaluated_objective(registry, request) == "rms");
+  request.evaluation = Evaluation::direct;
   request.objective_options = {{"force_weight", "1,2"}};
-  CHECK_THROWS_WITH_AS(direct_objective(registry, request, registry.create_model("sevenpoint", {})->parametrise(request.robot)),
-                       doctest::Contains("force_weight has 2 values"), OptionError);
+  const Regressor regressor(request.robot, request.trajectory);
+  CHECK_THROWS_WITH_AS(test::composed(registry.create_objective("rms_direct", request.objective_options), regressor,
+                                      registry.create_model("sevenpoint", {})->parametrise(request.robot)),
+                       doctest::Contains("objective rms_direct: force_weight has 2 values"), OptionError);
   request.objective_options = {{"momnet", "full"}};
   CHECK_THROWS_AS(check_direct_evaluation(registry, request), OptionError);  // unknown option, as rms says
 

@@ -442,6 +442,23 @@ TEST_CASE("models: options are declared with help text; bad values are OptionErr
     CHECK(listed.output.find(line) != std::string::npos);
 }
 
+TEST_CASE("models: point-set models with signed masses suggest nonnegative=true as their realizable variant") {
+  for (const std::string name : {"sevenpoint", "eightpoint", "fourpoint", "cloud"}) {
+    INFO(name);
+    OptionAssignments options;
+    if (name == "cloud") options.emplace_back("points", example(kGrid));
+    const auto variant = make_model(name, options)->realizable_variant();
+    REQUIRE(variant.has_value());
+    CHECK(variant->option == "nonnegative");
+    CHECK(variant->value == "true");
+    options.emplace_back("nonnegative", "yes");  // the Options boolean rule, not == "true"
+    CHECK_FALSE(make_model(name, options)->realizable_variant().has_value());
+  }
+  // Non-negative by construction: nothing to suggest.
+  CHECK_FALSE(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "2.5"}})->realizable_variant().has_value());
+  CHECK_FALSE(make_model("density", {{"region", "paper_box"}})->realizable_variant().has_value());
+}
+
 // Full solves on the PUMA with the paper's job (eq. 28 trajectory, rms with weights 0.5/0.5).
 // The values are recorded in docs/plugins.md, Models.
 

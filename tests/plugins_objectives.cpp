@@ -434,13 +434,34 @@ TEST_CASE("sum: the terms' values, auxiliary variables and constraints are combi
   CHECK(j.block(m_max, nx, m_h, na_max).norm() == 0);
   const Vector g = sum.objective->gradient(y);
   CHECK(g.segment(nx, na_max).isApprox(0.5 * max.objective->gradient(y_max).tail(na_max)));
-  // The sum's moment reaches every term without its own; a term's own option wins.
-  const Prepared constraint = prepare(robot, trajectory, "sum", {{"terms", "rms:2"}, {"moment", "constraint"}}, p7);
-  const Prepared own = prepare(robot, trajectory, "sum", {{"terms", "rms"}, {"term.rms.moment", "constraint"}}, p7);
+  // A term's moment is given as its own option, and the sum reports it (for the report tables).
+  const Prepared own = prepare(robot, trajectory, "sum", {{"terms", "torque,rms:2"}, {"term.rms.moment", "constraint"}}, p7);
   const Prepared rms_constraint = prepare(robot, trajectory, "rms", {{"moment", "constraint"}}, p7);
   CHECK(rms_constraint.objective->value(x) != doctest::Approx(rms.objective->value(x)));
-  CHECK(constraint.objective->value(x) == doctest::Approx(2 * rms_constraint.objective->value(x)).epsilon(1e-14));
-  CHECK(own.objective->value(x) == doctest::Approx(rms_constraint.objective->value(x)).epsilon(1e-14));
+  CHECK(own.objective->value(x) ==
+        doctest::Approx(torque.objective->value(x) + 2 * rms_constraint.objective->value(x)).epsilon(1e-14));
+  CHECK(own.objective->moment_mode() == MomentMode::constraint);
+}
+
+TEST_CASE("objectives: each reports the moment it measures, torque none, sum its terms'") {
+  const PluginRegistry registry;
+  const Factory factory(registry);
+  const auto mode = [&](const std::string& name, const OptionAssignments& options) {
+    const auto objective = registry.create_objective(name, options);
+    objective->use_factory(factory);
+    return objective->moment_mode();
+  };
+  for (const char* name : {"rms", "max", "harmonic"}) {
+    CAPTURE(name);
+    CHECK(mode(name, {}) == MomentMode::full);
+    CHECK(mode(name, {{"moment", "constraint"}}) == MomentMode::constraint);
+  }
+  CHECK_FALSE(mode("torque", {}).has_value());
+  CHECK_FALSE(mode("sum", {{"terms", "torque"}}).has_value());
+  CHECK(mode("sum", {{"terms", "torque,max"}, {"term.max.moment", "constraint"}}) == MomentMode::constraint);
+  // torque measures no moment and sum forwards none: neither declares the option.
+  CHECK_THROWS_AS(registry.create_objective("torque", {{"moment", "full"}}), OptionError);
+  CHECK_THROWS_AS(registry.create_objective("sum", {{"terms", "rms"}, {"moment", "full"}}), OptionError);
 }
 
 TEST_CASE("objectives: bad options are refused with an OptionError naming the plugin and the option") {

@@ -41,8 +41,11 @@ TEST_CASE("optimization: the paper's problem solves below its z = 395.23 with ip
     CHECK(r->optimized_rms.moment[1] < 5.0);
   }
   CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
-  // docs/conventions.md: this optimum is not physically realizable.
+  // docs/conventions.md: this optimum is not physically realizable; the model says how to get one.
   CHECK_FALSE(ipopt.all_realizable());
+  REQUIRE(ipopt.realizable_variant.has_value());
+  CHECK(ipopt.realizable_variant->option == "nonnegative");
+  CHECK(ipopt.moment_mode == MomentMode::full);
 }
 
 TEST_CASE("optimization: with non-negative point masses every link is realizable and the solvers agree") {
@@ -59,6 +62,17 @@ TEST_CASE("optimization: with non-negative point masses every link is realizable
   }
   CHECK(ipopt.optimized_objective == doctest::Approx(slsqp.optimized_objective).epsilon(1e-6));
   CHECK(ipopt.optimized_objective > 395.23);  // realizable designs pay on the moments
+  CHECK_FALSE(ipopt.realizable_variant.has_value());  // it is the realizable variant already
+}
+
+TEST_CASE("optimization: the report's moment mode is the objective's, the verbose switch the solver's") {
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  request.objective_options = {{"moment", "constraint"}};
+  CHECK(optimize(PluginRegistry(), request).moment_mode == MomentMode::constraint);
+  const PluginRegistry registry;
+  CHECK(registry.create_solver("ipopt", {})->capabilities().log_option ==
+        std::pair<std::string, std::string>{"print_level", "5"});
+  CHECK(registry.create_solver("nlopt", {})->capabilities().log_option.first.empty());
 }
 
 TEST_CASE("optimization: every NLopt algorithm runs the job") {

@@ -300,9 +300,9 @@ std::string run_text(const OptimizationRequest& request, const OptimizationResul
     out += fmt::format("warning: this optimum is not physically realizable ({}): no rigid body has these mass "
                        "properties.",
                        fmt::join(unrealizable, ", "));
-    if (result.nonnegative_available)
-      out += " --model-opt nonnegative=true restricts the design to non-negative point masses, which is always "
-             "realizable.";
+    if (const auto& variant = result.realizable_variant)
+      out += fmt::format(" --model-opt {}={} {}.", printable(variant->option), printable(variant->value),
+                         printable(variant->description));
     out += "\n";
   }
   return out;

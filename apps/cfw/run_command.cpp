@@ -60,24 +60,30 @@ std::optional<plot::Figures> density_outputs(const InputOptions& input, const st
   return plot::Figures(density_output::drawing(request.robot, result), *figures);
 }
 
-bool has_option(const PluginInfo& info, const std::string& name) {
-  return std::any_of(info.options.begin(), info.options.end(), [&](const auto& o) { return o.name == name; });
+// The option that turns the solver's own log on (SolverCapabilities::log_option), asked of the
+// solver as configured; an empty name when it has none.
+std::pair<std::string, std::string> solver_log_option(const PluginRegistry& registry, const OptimizationRequest& request) {
+  const auto solver = registry.create_solver(request.solver, request.solver_options);
+  const std::string plugin =
+      plugin_label(PluginKind::solver, request.solver, registry.find(PluginKind::solver, request.solver).file);
+  return call_plugin(plugin, "capabilities", [&] { return solver->capabilities(); }).log_option;
 }
 
-// Runs the optimisation with, when --verbose, the solver's own log if it has one (a print_level
-// option: Ipopt's, on stdout, level 5 unless given) or else the kernel's trace of every objective
-// evaluation on stderr; otherwise the progress line (a terminal only, not with --quiet). The
-// request itself is reported unchanged: --verbose changes no output file.
+// Runs the optimisation with, when --verbose, the solver's own log if it has one (its capabilities'
+// log option, e.g. Ipopt's print_level 5 on stdout, unless the option is given) or else the
+// kernel's trace of every objective evaluation on stderr; otherwise the progress line (a terminal
+// only, not with --quiet). The request itself is reported unchanged: --verbose changes no output file.
 OptimizationResult optimize_with_display(const PluginRegistry& registry, OptimizationRequest request,
                                          const Display& display) {
   if (display.verbose) {
-    if (!has_option(registry.find(PluginKind::solver, request.solver).info, "print_level"))
+    const auto log_option = solver_log_option(registry, request);
+    if (log_option.first.empty())
       request.on_evaluation = [](long evaluation, double value) {
         std::fprintf(stderr, "evaluation %ld: objective %.17g\n", evaluation, value);
       };
     else if (std::none_of(request.solver_options.begin(), request.solver_options.end(),
-                          [](const auto& o) { return o.first == "print_level"; }))
-      request.solver_options.emplace_back("print_level", "5");
+                          [&](const auto& o) { return o.first == log_option.first; }))
+      request.solver_options.push_back(log_option);
     return optimize(registry, request);
   }
   ProgressLine progress(!display.quiet);
@@ -177,8 +183,8 @@ void add_run_options(CLI::App& command, RunArguments& run) {
       ->check(outputs::non_empty_path());
   CLI::Option* quiet = command.add_flag("--quiet", run.display.quiet, "no progress line on the terminal while solving");
   command.add_flag("--verbose", run.display.verbose,
-                   "show the solver's log (Ipopt: print_level 5 on stdout) or, for a solver without one, every "
-                   "objective evaluation on stderr")
+                   "show the solver's own log (the option its capabilities name; Ipopt's on stdout) or, for a "
+                   "solver without one, every objective evaluation on stderr")
       ->excludes(quiet);
 }
 

@@ -79,6 +79,7 @@ class PeakMoment final : public cfw::Objective {
   }
 
   bool has_hessian() const override { return true; }
+  std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
   Matrix hessian(const cfw::VectorRef& x) const override {
     const State s = evaluate(x);

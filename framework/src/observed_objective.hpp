@@ -48,6 +48,7 @@ class ObservedObjective final : public Objective {
     return objective_.constraint_hessian(x, multipliers);
   }
   bool update_working_set(const VectorRef& x) override { return objective_.update_working_set(x); }
+  std::optional<MomentMode> moment_mode() const override { return objective_.moment_mode(); }
 
  private:
   Objective& objective_;

@@ -93,13 +93,6 @@ bool OptimizationResult::all_realizable() const {
   return true;
 }
 
-MomentMode moment_mode_option(const OptionAssignments& objective_options, const std::string& declared_default) {
-  MomentMode mode = declared_default == "constraint" ? MomentMode::constraint : MomentMode::full;
-  for (const auto& [key, value] : objective_options)
-    if (key == "moment") mode = value == "constraint" ? MomentMode::constraint : MomentMode::full;
-  return mode;
-}
-
 // The solver was stopped by Problem past the time limit: report the best point evaluated.
 static void report_time_limit(SolverSummary& summary, const Problem& problem, double time_limit) {
   summary.status = SolverStatus::time_limit;
@@ -113,7 +106,8 @@ static void report_time_limit(SolverSummary& summary, const Problem& problem, do
 // a fresh instance of the objective, which works on phi, at the original's phi (the identity
 // parametrisation phi = x).
 static double objective_of_original(const PluginRegistry& registry, const OptimizationRequest& request,
-                                    const Regressor& regressor, const std::string& objective_plugin) {
+                                    const Regressor& regressor, const std::string& objective_name,
+                                    const std::string& objective_plugin) {
   const Vector original = request.robot.inertial_parameters();
   const Index n = original.size();
   const double infinity = std::numeric_limits<double>::infinity();
@@ -126,7 +120,7 @@ static double objective_of_original(const PluginRegistry& registry, const Optimi
   identity.linear = {Matrix(0, n), Vector(0), Vector(0), {}};
   identity.start = original;
   for (Index k = 0; k < n; ++k) identity.variable_names.push_back(fmt::format("phi{}", k + 1));
-  const auto objective = registry.create_objective(request.objective, request.objective_options);
+  const auto objective = registry.create_objective(objective_name, request.objective_options);
   const RegistryObjectives factory(registry);  // must outlive prepare()
   call_plugin(objective_plugin, "use_factory", [&] { objective->use_factory(factory); });
   const ReactionModel reactions(regressor);
@@ -142,14 +136,14 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const Robot& robot = request.robot;
   require_same_joints(request.trajectory, robot.source, robot.joint_count());
   // Load every plugin (and validate every option) before any computation.
+  const std::string objective_name = evaluated_objective(registry, request);
   const auto model = registry.create_model(request.model, request.model_options);
-  const auto objective = registry.create_objective(request.objective, request.objective_options);
+  const auto objective = registry.create_objective(objective_name, request.objective_options);
   const auto solver = registry.create_solver(request.solver, request.solver_options);
-  if (request.evaluation == Evaluation::direct) check_direct_evaluation(registry, request);
   const PluginEntry model_entry = registry.find(PluginKind::model, request.model);
-  const PluginEntry objective_entry = registry.find(PluginKind::objective, request.objective);
+  const PluginEntry objective_entry = registry.find(PluginKind::objective, objective_name);
   const std::string model_plugin = plugin_label(PluginKind::model, request.model, model_entry.file);
-  const std::string objective_plugin = plugin_label(PluginKind::objective, request.objective, objective_entry.file);
+  const std::string objective_plugin = plugin_label(PluginKind::objective, objective_name, objective_entry.file);
   const std::string solver_plugin =
       plugin_label(PluginKind::solver, request.solver, registry.find(PluginKind::solver, request.solver).file);
   const RegistryObjectives factory(registry);  // must outlive prepare()
@@ -157,19 +151,14 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
 
   OptimizationResult result;
   result.plugins = {model_entry, objective_entry, registry.find(PluginKind::solver, request.solver)};
-  std::string moment_default;
-  for (const OptionSpec& option : objective_entry.info.options)
-    if (option.name == "moment") moment_default = option.default_value;
-  result.moment_mode = moment_mode_option(request.objective_options, moment_default);
-  for (const OptionSpec& option : model_entry.info.options)
-    if (option.name == "nonnegative")
-      result.nonnegative_available = std::none_of(request.model_options.begin(), request.model_options.end(),
-                                                  [](const auto& o) { return o.first == "nonnegative" && o.second == "true"; });
+  result.moment_mode = call_plugin(objective_plugin, "moment_mode", [&] { return objective->moment_mode(); })
+                           .value_or(MomentMode::full);
   const auto setup_start = std::chrono::steady_clock::now();
   const Regressor regressor(robot, request.trajectory);
   const Parametrisation model_parametrisation =
       call_plugin(model_plugin, "parametrise", [&] { return model->parametrise(robot); });
   validate(model_parametrisation, model_plugin);
+  result.realizable_variant = call_plugin(model_plugin, "realizable_variant", [&] { return model->realizable_variant(); });
   const ReactionModel reactions(regressor);
   const std::optional<Reduction> reduction = pin_insensitive_directions(model_parametrisation, reactions);
   const Parametrisation parametrisation = reduction ? reduce(model_parametrisation, *reduction) : model_parametrisation;
@@ -178,16 +167,10 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const Vector solver_start =
       reduction ? Vector(reduction->basis.completeOrthogonalDecomposition().solve(result.start.x - reduction->origin))
                 : result.start.x;
-  // Evaluation::direct: the same problem (reduction included), evaluated by direct.cpp instead,
-  // in the model's variables. Otherwise the objective works on the inertial parameters and the
-  // kernel composes it with the model's map.
-  const std::shared_ptr<Objective> evaluated =
-      request.evaluation == Evaluation::direct ? direct_objective(registry, request, parametrisation) : objective;
-  call_plugin(objective_plugin, "prepare", [&] { evaluated->prepare(reactions); });
-  ObservedObjective observed(*evaluated, request.on_evaluation);
-  std::optional<ComposedObjective> composed;
-  if (request.evaluation == Evaluation::regressor) composed.emplace(observed, parametrisation, objective_plugin);
-  Objective& solved = composed ? static_cast<Objective&>(*composed) : observed;  // over the model's variables
+  // The objective works on the inertial parameters; the kernel composes it with the model's map.
+  call_plugin(objective_plugin, "prepare", [&] { objective->prepare(reactions); });
+  ObservedObjective observed(*objective, request.on_evaluation);
+  ComposedObjective solved(observed, parametrisation, objective_plugin);  // over the model's variables
   // A screening objective chooses its first working set at the start point, before the Problem
   // (which takes the Jacobian's pattern of the working set) exists.
   const bool screened = call_plugin(objective_plugin, "update_working_set", [&] {
@@ -205,7 +188,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   const Vector original_x = problem->with_auxiliary_start(parametrisation.start);
   const double original = result.start.model_start_is_original
                               ? problem->objective(original_x)
-                              : objective_of_original(registry, request, regressor, objective_plugin);
+                              : objective_of_original(registry, request, regressor, objective_name, objective_plugin);
   result.start.objective = problem->objective(problem->start());
   // Solvers that keep to the time limit stop by themselves and report; a little later (10 % of
   // the limit, at most 0.5 s) cfw stops the others.

@@ -11,6 +11,7 @@
 namespace cfw {
 
 ReactionModel::ReactionModel(const Regressor& regressor) : regressor_(regressor) {}
+const Robot& ReactionModel::robot() const { return regressor_.robot(); }
 
 // Objectives keep one matrix per joint and quantity (force, moment), so each request is checked
 // as that many: the first one already refuses a problem too large, before anything is built.

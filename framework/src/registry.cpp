@@ -408,6 +408,10 @@ PluginEntry PluginRegistry::find(PluginKind kind, const std::string& name) const
   return load_by_name(*loaded_, directories_, kind, name, trust_).entry;
 }
 
+bool PluginRegistry::has(PluginKind kind, const std::string& name) const {
+  return file_for(directories_, kind, name).has_value();
+}
+
 std::shared_ptr<Model> PluginRegistry::create_model(const std::string& name, const OptionAssignments& options) const {
   return create<Model>(load_by_name(*loaded_, directories_, PluginKind::model, name, trust_), options,
                        &PluginDescriptor::create_model);

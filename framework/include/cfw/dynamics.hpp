@@ -37,6 +37,7 @@ class Regressor {
   Index joint_count() const { return static_cast<Index>(grams_.size()); }
   Index sample_count() const { return trajectory_.sample_count(); }
   const Trajectory& trajectory() const { return trajectory_; }
+  const Robot& robot() const { return robot_; }
   Index parameter_count() const { return joint_count() * kLinkParameters; }
   JointType joint_type(Index joint) const { return joint_types_[joint]; }
   // Weighted sum over samples, sum_t w_t y y^T (w = the trajectory's sample_weights(), so this is

@@ -57,6 +57,13 @@ struct DensityField {
   }
 };
 
+// A variant of a model whose every design is physically realizable (e.g. non-negative point
+// masses), suggested to the user when an optimum is not: the model option that selects it and
+// what it does ("restricts the design to ...").
+struct RealizableVariant {
+  std::string option, value, description;
+};
+
 class Model {
  public:
   virtual ~Model();
@@ -67,6 +74,9 @@ class Model {
   virtual std::vector<PointMass> point_masses(const VectorRef& x, Index link) const = 0;
   // The density field of one link for design x (none for models without one).
   virtual std::optional<DensityField> density_field(const VectorRef& x, Index link) const;
+  // The realizable variant of this model, when it has one and is not it already (the default:
+  // none). Called after parametrise().
+  virtual std::optional<RealizableVariant> realizable_variant() const { return std::nullopt; }
 };
 
 }  // namespace cfw

@@ -7,6 +7,7 @@
 #include <cfw/types.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,11 @@ class Objective {
   // auxiliary_start(model x) must be feasible for the full problem: the kernel reports the
   // model variables solved for with those auxiliaries. The default never screens.
   virtual bool update_working_set(const VectorRef& /*x*/) { return false; }
+
+  // The moment (full |n| or its constraint part) this objective measures: the one the report's
+  // RMS tables and figures show. None (the default) for objectives that measure no moment
+  // (torque); the report then shows full.
+  virtual std::optional<MomentMode> moment_mode() const { return std::nullopt; }
 };
 
 // An objective over a model's variables x (followed by the auxiliary ones), made of an objective
@@ -133,6 +139,7 @@ class ComposedObjective final : public Objective {
   SparseRowMatrix sparse_constraint_jacobian(const VectorRef& x) const override;
   Matrix constraint_hessian(const VectorRef& x, const VectorRef& multipliers) const override;
   bool update_working_set(const VectorRef& x) override { return inner_.update_working_set(lift(x)); }
+  std::optional<MomentMode> moment_mode() const override { return inner_.moment_mode(); }
 
  private:
   // d lift / dx: diag(map, I) for `auxiliaries` auxiliary variables.

@@ -20,9 +20,10 @@ namespace cfw {
 // How the objective is evaluated during a solve (docs/performance.md).
 //   regressor: the objective plugin on the precomputed reactions (Gram matrices): an evaluation
 //     costs the same whatever the number of samples; exact gradients and Hessians.
-//   direct: every evaluation reruns direct Newton-Euler (reaction_wrenches) over all samples on
-//     the design robot, gradients are central finite differences, no Hessian: the way the
-//     paper's MATLAB set-up works. For benchmarks and cross-checks; the rms objective only.
+//   direct: the objective's direct variant, the objective plugin `<objective>_direct`
+//     (rms_direct: every evaluation reruns direct Newton-Euler over all samples on the design
+//     robot, gradients are central finite differences, no Hessian: the way the paper's MATLAB
+//     set-up works). For benchmarks and cross-checks.
 enum class Evaluation { regressor, direct };
 
 struct OptimizationRequest {
@@ -30,7 +31,7 @@ struct OptimizationRequest {
   Trajectory trajectory;
   std::string model, objective, solver;
   OptionAssignments model_options, objective_options, solver_options;
-  Evaluation evaluation = Evaluation::regressor;  // see Evaluation (direct.cpp)
+  Evaluation evaluation = Evaluation::regressor;  // see Evaluation (evaluated_objective)
   // Optional: called after each objective evaluation of the solve with the count so far and the
   // value (cfw run's progress line and --verbose trace). The solver's thread calls it.
   std::function<void(long evaluation, double value)> on_evaluation;
@@ -88,7 +89,7 @@ SolverStatus judged_status(SolverStatus claimed, const Certificate& certificate,
                            double objective);
 
 struct OptimizationResult {
-  MomentMode moment_mode = MomentMode::full;  // the objective's moment option, for the RMS tables
+  MomentMode moment_mode = MomentMode::full;  // the objective's (Objective::moment_mode), for the RMS tables
   Robot optimized_robot;
   double original_objective = 0;   // of the robot as given (at the model's start when that is equimomental)
   StartPoint start;                // where the solver started (objective: start.objective)
@@ -102,8 +103,8 @@ struct OptimizationResult {
   SolverSummary summary;
   Certificate certificate;  // of the solver's point, computed by the kernel (certificate.hpp)
   double setup_seconds = 0;  // regressor, model and objective preparation
-  // Whether the model has a `nonnegative` option not set to true: the way to a realizable design.
-  bool nonnegative_available = false;
+  // The model's way to a realizable design, when it has one (Model::realizable_variant).
+  std::optional<RealizableVariant> realizable_variant;
   std::vector<PluginEntry> plugins;  // model, objective and solver as loaded: file, version, SHA-256
 
   bool all_realizable() const;
@@ -114,17 +115,11 @@ struct OptimizationResult {
 // not converge or reaches the time limit is reported in summary.status, not thrown.
 OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRequest& request);
 
-// The moment mode named by an objective's `moment` option, or its declared default.
-MomentMode moment_mode_option(const OptionAssignments& objective_options, const std::string& declared_default = "full");
-
-// Direct evaluation (direct.cpp). Throws OptionError when request.objective has no direct
-// evaluation (only rms has one) or an option it is given is not implemented there.
+// The objective plugin a request evaluates: request.objective, or with Evaluation::direct its
+// direct variant `<objective>_direct`. Throws OptionError naming the objective when it has none.
+std::string evaluated_objective(const PluginRegistry& registry, const OptimizationRequest& request);
+// Throws as evaluated_objective, and OptionError when request.objective_options do not fit that
+// plugin (e.g. an option of rms that rms_direct does not implement).
 void check_direct_evaluation(const PluginRegistry& registry, const OptimizationRequest& request);
-// request.objective with request.objective_options, evaluated directly on
-// request.robot.with_inertial_parameters(parametrisation.map * x + parametrisation.offset) over
-// request.trajectory (its prepare() does nothing). Throws as check_direct_evaluation, and
-// OptionError when an option does not fit the robot (e.g. a weight list of the wrong length).
-std::shared_ptr<Objective> direct_objective(const PluginRegistry& registry, const OptimizationRequest& request,
-                                            const Parametrisation& parametrisation);
 
 }  // namespace cfw

@@ -22,6 +22,9 @@ class ReactionModel {
   Index joint_count() const { return regressor_.joint_count(); }
   Index sample_count() const { return regressor_.sample_count(); }
   const Trajectory& trajectory() const { return regressor_.trajectory(); }
+  // The robot as given (its inertial parameters are the original's): for objectives that
+  // evaluate designs directly (robot().with_inertial_parameters(phi)), such as rms_direct.
+  const Robot& robot() const;
   // The objective's variables: phi, 10 per link (an objective's auxiliary ones follow them).
   Index variable_count() const { return regressor_.parameter_count(); }
   JointType joint_type(Index joint) const { return regressor_.joint_type(joint); }

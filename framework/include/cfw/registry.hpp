@@ -55,6 +55,8 @@ class PluginRegistry {
   // Opens only the file that can hold `name` (PluginError listing the available names, from
   // the file names, when there is none).
   PluginEntry find(PluginKind kind, const std::string& name) const;
+  // Whether a search directory has the file of `name` (nothing is opened).
+  bool has(PluginKind kind, const std::string& name) const;
 
   // Creates an instance; the returned pointer keeps its library loaded. Options are validated
   // against the plugin's table first (OptionError names the plugin and lists valid keys).

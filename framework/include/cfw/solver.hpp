@@ -5,6 +5,7 @@
 #include <cfw/types.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cfw {
@@ -74,6 +75,9 @@ struct SolverCapabilities {
   // COBYLA's simplex) say so; the kernel refuses a problem of more than kDenseVariableLimit
   // variables for them (exit 2), naming the solver and the limit.
   bool dense = false;
+  // The option that turns the back-end's own log on (`cfw run --verbose`), e.g. Ipopt's
+  // {"print_level", "5"}; an empty name when the solver has none (cfw then traces evaluations).
+  std::pair<std::string, std::string> log_option;
 };
 
 // The most variables (model and auxiliary) a `dense` solver is given: 2000^2 doubles are 32 MB,

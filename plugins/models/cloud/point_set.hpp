@@ -17,6 +17,7 @@
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -108,6 +109,13 @@ inline std::vector<OptionSpec> mass_options() {
            "each link's total mass <= this x its original mass (>= mass_min_factor)", {}, above(0, 1e6)}};
 }
 
+// The realizable variant of a point-set model with signed masses: non-negative ones.
+inline std::optional<RealizableVariant> nonnegative_variant(bool nonnegative) {
+  if (nonnegative) return std::nullopt;
+  return RealizableVariant{"nonnegative", "true",
+                           "restricts the design to non-negative point masses, which is always realizable"};
+}
+
 // What the two mass-factor ranges cannot say: the upper factor is not below the lower one.
 inline void check_mass_factors(const std::string& plugin, double mass_min_factor, double mass_max_factor) {
   if (!(mass_max_factor >= mass_min_factor))
@@ -175,6 +183,8 @@ class PointSetModel : public Model {
     p.map = map.sparseView();
     return p;
   }
+
+  std::optional<RealizableVariant> realizable_variant() const override { return nonnegative_variant(nonnegative_); }
 
   std::vector<PointMass> point_masses(const VectorRef& x, Index link) const override {
     std::vector<PointMass> points;

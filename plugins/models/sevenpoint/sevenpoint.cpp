@@ -86,6 +86,10 @@ class SevenPointModel final : public cfw::Model {
     return p;
   }
 
+  std::optional<cfw::RealizableVariant> realizable_variant() const override {
+    return cfw::point_set::nonnegative_variant(nonnegative_);
+  }
+
   std::vector<cfw::PointMass> point_masses(const cfw::VectorRef& x, Index link) const override {
     std::vector<cfw::PointMass> points;
     for (Index j = 0; j < kPoints; ++j) points.push_back({x[link * kPoints + j], positions_.at(link)[j]});

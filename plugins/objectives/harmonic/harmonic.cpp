@@ -223,6 +223,7 @@ class HarmonicObjective final : public cfw::Objective {
   }
 
   bool has_hessian() const override { return true; }
+  std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
   // d^2 |B y| = (B_x^T B_x - p p^T) / |B y|, p = B_x^T (B y) / |B y|.
   Matrix hessian(const cfw::VectorRef& x) const override {

@@ -190,6 +190,7 @@ class MaxObjective final : public cfw::Objective {
 
   bool has_hessian() const override { return true; }
   Matrix hessian(const cfw::VectorRef& x) const override { return Matrix::Zero(x.size(), x.size()); }
+  std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
   cfw::NonlinearConstraintBounds constraint_bounds() const override {
     const Index m = offsets_.back();

@@ -60,6 +60,7 @@ class RmsObjective final : public cfw::Objective {
   Vector gradient(const cfw::VectorRef& x) const override { return terms_.gradient(x); }
   bool has_hessian() const override { return true; }
   Matrix hessian(const cfw::VectorRef& x) const override { return terms_.hessian(x); }
+  std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
  private:
   Vector per_joint(const std::vector<double>& values, const char* name, Index joints) const {

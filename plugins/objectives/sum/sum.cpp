@@ -78,13 +78,6 @@ class SumObjective final : public cfw::Objective {
                                            fmt::join(names, ", ")));
       found->options.emplace_back(key.substr(dot + 1), value);
     }
-    // The sum's moment, when given, becomes every term's unless the term's own is given: one mode
-    // for the objective and for the report tables.
-    if (options.is_given("moment"))
-      for (TermSpec& spec : specs_) {
-        const bool own = std::any_of(spec.options.begin(), spec.options.end(), [](const auto& o) { return o.first == "moment"; });
-        if (!own) spec.options.emplace_back("moment", options.text("moment"));
-      }
   }
 
   static cfw::PluginInfo info() {
@@ -97,11 +90,7 @@ class SumObjective final : public cfw::Objective {
             {{"terms", OptionType::text, "",
               "the terms, name:weight separated by commas (weight >= 0, default 1), e.g. rms:1,torque:0.01; "
               "options of a term are given as term.<objective>.<option>=value, e.g. term.rms.moment=constraint",
-              {}},
-             {"moment", OptionType::choice, "full",
-              "when given, passed as moment=... to every term that is not given its own (and the moment the report "
-              "tables show)",
-              {"full", "constraint"}}},
+              {}}},
             "term"};
   }
 
@@ -187,6 +176,13 @@ class SumObjective final : public cfw::Objective {
       }
     }
     return all;
+  }
+
+  // The first term's that measures a moment (the report shows one mode: give the terms the same).
+  std::optional<cfw::MomentMode> moment_mode() const override {
+    for (const Term& term : terms_)
+      if (const auto mode = term.objective->moment_mode()) return mode;
+    return std::nullopt;
   }
 
   cfw::NonlinearConstraintBounds constraint_bounds() const override {

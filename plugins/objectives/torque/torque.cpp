@@ -28,11 +28,7 @@ class TorqueObjective final : public cfw::Objective {
             "1.0.0",
             "weighted sum of the RMS drive torque (revolute) or force (prismatic) at every joint",
             {{"weight", OptionType::real_list, "1", "weight of each joint's RMS drive effort: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment", OptionType::choice, "full",
-              "the moment the report tables and figures show (full: |n| with the drive torque; constraint: the part "
-              "the bearings carry); the drive effort itself does not depend on it",
-              {"full", "constraint"}}},
+              {}, cfw::objectives::kWeightRange}},
             ""};
   }
 

@@ -539,6 +539,7 @@ class IpoptSolver : public cfw::Solver {
     std::string linear_solver = "mumps";
     application_->Options()->GetStringValue("linear_solver", linear_solver, "");
     can.shared_state = linear_solver;
+    can.log_option = {"print_level", "5"};
     return can;
   }
 
@@ -561,7 +562,7 @@ class IpoptSolver : public cfw::Solver {
     application_->Options()->GetNumericValue("nlp_upper_bound_inf", upper_infinity, "");
     if (formulation_ == "lifted" && !problem.liftable())
       throw cfw::OptionError(kOwner + ": formulation=lifted needs an objective composed with a model's map (cfw run "
-                                      "gives one; --evaluation direct does not)");
+                                      "gives one)");
     const bool lifted = formulation_ == "lifted" || (formulation_ == "auto" && problem.prefers_lifted());
     // The lifted KKT system has a few dense rows (phi's, each over a link's variables): MUMPS's
     // automatic choice (SCOTCH or METIS here) makes it 50-100x slower than QAMD, which orders
