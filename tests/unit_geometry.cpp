@@ -374,3 +374,53 @@ TEST_CASE("geometry: a solid cube's inertia fits its box, a point mass outside t
   const InertiaFit shifted = check_inertia_fit(box, link_parameters(m, frame * Vector3(0, 0, 0.4), own));
   CHECK(shifted.verdict == InertiaFit::Verdict::cannot_fit);
 }
+
+TEST_CASE("geometry: an MJCF robot's geoms (box, cylinder, sphere, capsule) are its links' geometry, colliding or visual") {
+  const auto dir = test::fresh_directory("geometry_mjcf");
+  test::write_file(dir / "arm.xml", R"(<mujoco model="geoms">
+  <worldbody>
+    <body name="a" pos="0 0 0.1">
+      <joint name="j1" type="hinge" axis="0 0 1" pos="0 0 0.05"/>
+      <geom type="box" size="0.05 0.1 0.2" pos="0 0 0.2" euler="0 0 90" mass="2"/>
+      <body name="b" pos="0 0 0.5">
+        <joint name="j2" type="hinge" axis="0 1 0"/>
+        <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.04" mass="1"/>
+        <geom type="cylinder" size="0.02 0.05" pos="0 0 0.05" mass="0.1"/>
+        <geom type="sphere" size="0.03" pos="0.3 0 0" contype="0" conaffinity="0" mass="0.2"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+)");
+  const std::string file = (dir / "arm.xml").string();
+  GeometryOptions collision;
+  collision.elements = GeometryOptions::Elements::collision;
+  const Robot robot = load_robot(file, {}, collision);
+  REQUIRE(robot.joint_count() == 2);
+  // Link a: the box, turned by 90 degrees about z, in a frame at the joint's anchor (0.05 above the body).
+  const LinkGeometry& a = robot.links[0].geometry;
+  REQUIRE(a.shapes.size() == 1);
+  CHECK(a.origin == "collision");
+  CHECK(a.shapes[0].kind == Shape::Kind::box);
+  CHECK(a.bounds().min().isApprox(Vector3(-0.1, -0.05, -0.05), 1e-12));
+  CHECK(a.bounds().max().isApprox(Vector3(0.1, 0.05, 0.35), 1e-12));
+  CHECK(close(a.shapes[0].volume(), 0.1 * 0.2 * 0.4, 1e-12));
+  // Link b: the capsule as its cylinder and two end spheres, and the cylinder; the sphere is visual.
+  const LinkGeometry& b = robot.links[1].geometry;
+  REQUIRE(b.shapes.size() == 4);
+  CHECK(b.bounds().min().isApprox(Vector3(-0.04, -0.04, -0.04), 1e-12));
+  CHECK(b.bounds().max().isApprox(Vector3(0.34, 0.04, 0.1), 1e-12));
+  CHECK(b.contains(Vector3(0.15, 0, 0.039)));   // in the capsule's body
+  CHECK(b.contains(Vector3(0.335, 0, 0.01)));   // in its end cap
+  CHECK_FALSE(b.contains(Vector3(0.335, 0, 0.03)));  // outside the cap, inside its cylinder's box
+  CHECK_FALSE(b.contains(Vector3(0.15, 0, 0.05)));
+  CHECK(b.contains(Vector3(0, 0, 0.095)));      // the small cylinder
+  GeometryOptions visual;
+  visual.elements = GeometryOptions::Elements::visual;
+  const Robot seen = load_robot(file, {}, visual);
+  CHECK(seen.links[0].geometry.empty());
+  REQUIRE(seen.links[1].geometry.shapes.size() == 1);
+  CHECK(seen.links[1].geometry.shapes[0].kind == Shape::Kind::sphere);
+  CHECK(seen.links[1].geometry.bounds().center().isApprox(Vector3(0.3, 0, 0), 1e-12));
+  CHECK(load_robot(file).links[1].geometry.empty());  // GeometryOptions{} reads none
+}

@@ -31,20 +31,57 @@ Placement placement(const mjtNum* position, const mjtNum* quaternion) {
           Vector3(position[0], position[1], position[2])};
 }
 
+// The body's geoms as URDF <collision> elements (geoms that collide: contype or conaffinity) or
+// <visual> ones (the others), in the link frame (the body's moved to `anchor`): box, cylinder,
+// sphere as they are, a capsule as its cylinder and two end spheres (their union is the capsule).
+// Meshes, ellipsoids, planes and height fields are not read (docs/geometry.md).
+std::string body_geometry(const mjModel& model, int body, const Vector3& anchor) {
+  std::string out;
+  for (int g = 0; g < model.ngeom; ++g) {
+    if (model.geom_bodyid[g] != body) continue;
+    const mjtNum* size = model.geom_size + 3 * g;
+    const char* element = model.geom_contype[g] != 0 || model.geom_conaffinity[g] != 0 ? "collision" : "visual";
+    const Placement frame = Placement{Matrix3::Identity(), -anchor} * placement(model.geom_pos + 3 * g, model.geom_quat + 4 * g);
+    const auto add = [&](const Placement& at, const std::string& shape) {
+      out += fmt::format("<{}>{}<geometry>{}</geometry></{}>", element, detail::urdf_origin(at), shape, element);
+    };
+    switch (model.geom_type[g]) {
+      case mjGEOM_BOX:
+        add(frame, fmt::format("<box size=\"{} {} {}\"/>", 2 * size[0], 2 * size[1], 2 * size[2]));
+        break;
+      case mjGEOM_CYLINDER:
+        add(frame, fmt::format("<cylinder radius=\"{}\" length=\"{}\"/>", size[0], 2 * size[1]));
+        break;
+      case mjGEOM_SPHERE:
+        add(frame, fmt::format("<sphere radius=\"{}\"/>", size[0]));
+        break;
+      case mjGEOM_CAPSULE:
+        add(frame, fmt::format("<cylinder radius=\"{}\" length=\"{}\"/>", size[0], 2 * size[1]));
+        for (const double end : {-size[1], size[1]})
+          add(frame * Placement{Matrix3::Identity(), Vector3(0, 0, end)}, fmt::format("<sphere radius=\"{}\"/>", size[0]));
+        break;
+      default:
+        break;
+    }
+  }
+  return out;
+}
+
 // One URDF link per MuJoCo body: its frame is the body's moved to the joint's anchor, so that the
 // URDF joint turns about the link origin.
 std::string body_link(const mjModel& model, int body, const Vector3& anchor, const std::string& name) {
   const double mass = model.body_mass[body];
-  if (!(mass > 0)) return fmt::format("  <link name=\"{}\"/>\n", detail::urdf_escaped(name));
+  const std::string geometry = body_geometry(model, body, anchor);
+  if (!(mass > 0)) return fmt::format("  <link name=\"{}\">{}</link>\n", detail::urdf_escaped(name), geometry);
   const Placement frame = placement(model.body_ipos + 3 * body, model.body_iquat + 4 * body);
   const Matrix3 inertia = frame.rotation * Vector3(model.body_inertia[3 * body], model.body_inertia[3 * body + 1],
                                                    model.body_inertia[3 * body + 2]).asDiagonal() *
                           frame.rotation.transpose();
   return fmt::format(
       "  <link name=\"{}\"><inertial>{}<mass value=\"{}\"/><inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" "
-      "iyz=\"{}\" izz=\"{}\"/></inertial></link>\n",
+      "iyz=\"{}\" izz=\"{}\"/></inertial>{}</link>\n",
       detail::urdf_escaped(name), detail::urdf_origin(Placement{Matrix3::Identity(), frame.translation - anchor}), mass,
-      inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2));
+      inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2), geometry);
 }
 
 // The compiled model as URDF text: bodies, their joints (hinge: revolute, or continuous without a
@@ -171,14 +208,15 @@ std::string to_mjcf(const Robot& robot) {
   return out + "</mujoco>\n";
 }
 
-Robot load_mjcf(const std::string& path, const ChainSelection& selection) {
+Robot load_mjcf(const std::string& path, const ChainSelection& selection, const GeometryOptions& geometry) {
   std::array<char, 1000> error{};
   const std::unique_ptr<mjModel, decltype(&mj_deleteModel)> model(mj_loadXML(path.c_str(), nullptr, error.data(),
                                                                              static_cast<int>(error.size())),
                                                                   mj_deleteModel);
   if (!model) throw InputError(fmt::format("{}: MuJoCo's compiler refused it: {}", path, error.data()));
   const Vector3 gravity(model->opt.gravity[0], model->opt.gravity[1], model->opt.gravity[2]);
-  Robot robot = parse_urdf(model_as_urdf(*model, path), path + " (as compiled by MuJoCo, in URDF)", selection, gravity);
+  Robot robot =
+      parse_urdf(model_as_urdf(*model, path), path + " (as compiled by MuJoCo, in URDF)", selection, gravity, geometry);
   robot.source = path;
   // URDF needs limits on a prismatic joint; an unlimited MuJoCo slide joint has none.
   for (Link& link : robot.links) {

@@ -170,7 +170,7 @@ Robot read_robot_file(const std::string& path, const ChainSelection& selection, 
   const std::string text = read_text_file(path, "robot");
   const bool xml = path.ends_with(".urdf") || (text.find('<') != std::string::npos && text.find_first_not_of(" \t\r\n") == text.find('<'));
   if (xml && text.find("<mujoco") != std::string::npos && text.find("<robot") == std::string::npos)
-    return load_mjcf(path, selection);
+    return load_mjcf(path, selection, geometry);
   if (xml) return parse_urdf(text, path, selection, Vector3(0, 0, -9.81), geometry);
   if (!selection.empty())
     throw InputError(fmt::format("{}: --base, --tip, --lock and --fixed-base choose a chain in a URDF or MJCF tree; a "

@@ -10,8 +10,9 @@
 namespace cfw {
 
 // Throws InputError naming the file: MuJoCo's own message, or what cfw cannot take (a body with
-// several joints, a ball or free joint on the chain).
-Robot load_mjcf(const std::string& path, const ChainSelection& selection = {});
+// several joints, a ball or free joint on the chain). `geometry` chooses the geoms read as link
+// geometry: colliding ones (collision), the others (visual), or none (docs/geometry.md).
+Robot load_mjcf(const std::string& path, const ChainSelection& selection = {}, const GeometryOptions& geometry = {});
 
 // The robot as MJCF (--mjcf-out): one body per link, at its joint frame after the motion, with a
 // hinge or slide joint about or along the body's z axis, the file's position limits as range, the
