@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -423,4 +424,28 @@ TEST_CASE("geometry: an MJCF robot's geoms (box, cylinder, sphere, capsule) are 
   CHECK(seen.links[1].geometry.shapes[0].kind == Shape::Kind::sphere);
   CHECK(seen.links[1].geometry.bounds().center().isApprox(Vector3(0.3, 0, 0), 1e-12));
   CHECK(load_robot(file).links[1].geometry.empty());  // GeometryOptions{} reads none
+}
+
+TEST_CASE("geometry: an MJCF geom cfw does not read (mesh, ellipsoid) is named in a warning") {
+  const auto dir = test::fresh_directory("geometry_mjcf_unread");
+  test::write_file(dir / "mesh.xml", R"(<mujoco model="m">
+  <asset><mesh name="tet" vertex="0 0 0 1 0 0 0 1 0 0 0 1"/></asset>
+  <worldbody>
+    <body name="a">
+      <joint name="j1" type="hinge" axis="0 0 1"/>
+      <geom name="hull" type="mesh" mesh="tet" mass="1"/>
+      <geom type="box" size="0.1 0.1 0.1" mass="1"/>
+    </body>
+  </worldbody>
+</mujoco>
+)");
+  GeometryOptions collision;
+  collision.elements = GeometryOptions::Elements::collision;
+  const std::string file = (dir / "mesh.xml").string();
+  const Robot robot = load_robot(file, {}, collision);
+  CHECK(robot.links[0].geometry.shapes.size() == 1);
+  const std::string expected = file + ": body 'a': its mesh geom 'hull' is not read as link geometry (cfw reads box, "
+                                      "cylinder, sphere and capsule geoms)";
+  CHECK(std::find(robot.warnings.begin(), robot.warnings.end(), expected) != robot.warnings.end());
+  CHECK(load_robot(file).warnings.empty());  // no geometry asked for: nothing left out
 }

@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace cfw {
 
@@ -65,6 +66,26 @@ std::string body_geometry(const mjModel& model, int body, const Vector3& anchor)
     }
   }
   return out;
+}
+
+// A warning per geom that body_geometry leaves out, among those `geometry` reads (colliding or not).
+std::vector<std::string> unread_geoms(const mjModel& model, const std::string& path, const GeometryOptions& geometry) {
+  std::vector<std::string> warnings;
+  if (geometry.elements == GeometryOptions::Elements::none) return warnings;
+  const bool want_colliding = geometry.elements == GeometryOptions::Elements::collision;
+  for (int g = 0; g < model.ngeom; ++g) {
+    const int type = model.geom_type[g];
+    const bool colliding = model.geom_contype[g] != 0 || model.geom_conaffinity[g] != 0;
+    if (colliding != want_colliding || model.geom_bodyid[g] == 0 || type == mjGEOM_BOX || type == mjGEOM_CYLINDER ||
+        type == mjGEOM_SPHERE || type == mjGEOM_CAPSULE)
+      continue;
+    const char* kind = type == mjGEOM_MESH ? "mesh" : type == mjGEOM_ELLIPSOID ? "ellipsoid" : type == mjGEOM_PLANE ? "plane" : "height-field";
+    warnings.push_back(fmt::format("{}: body '{}': its {} geom '{}' is not read as link geometry (cfw reads box, "
+                                   "cylinder, sphere and capsule geoms)",
+                                   path, name_of(model, mjOBJ_BODY, model.geom_bodyid[g], "body"), kind,
+                                   name_of(model, mjOBJ_GEOM, g, "geom")));
+  }
+  return warnings;
 }
 
 // One URDF link per MuJoCo body: its frame is the body's moved to the joint's anchor, so that the
@@ -218,6 +239,7 @@ Robot load_mjcf(const std::string& path, const ChainSelection& selection, const 
   Robot robot =
       parse_urdf(model_as_urdf(*model, path), path + " (as compiled by MuJoCo, in URDF)", selection, gravity, geometry);
   robot.source = path;
+  for (std::string& warning : unread_geoms(*model, path, geometry)) robot.warnings.push_back(std::move(warning));
   // URDF needs limits on a prismatic joint; an unlimited MuJoCo slide joint has none.
   for (Link& link : robot.links) {
     const int joint = mj_name2id(model.get(), mjOBJ_JOINT, link.file_joint.name.c_str());
