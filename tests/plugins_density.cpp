@@ -246,11 +246,11 @@ TEST_CASE("density: bad options and regions are refused naming the link, the opt
 TEST_CASE("density: a run on a real arm writes the fields, figures and URDF, read back by cfw analyze and MuJoCo") {
   const auto dir = test::fresh_directory("density_run");
   const std::string robot = test::source_path("tests/data/example-robot-data/bravo7_no_ee.urdf");
-  const test::CommandResult run = test::run_cli(
-      "run --robot '" + robot + "' --package-path '" + kBravoPackage +
-      "' --model density --model-opt resolution=0.05 --objective rms --solver ipopt --urdf-out '" + (dir / "d.urdf").string() +
-      "' --output '" + (dir / "result.json").string() + "' --density-out '" + (dir / "fields").string() +
-      "' --plot '" + (dir / "figs").string() + "' --plot-format png --quiet");
+  // The issue's command: --plot alone writes the fields (figs/LINK.vti) beside the figures.
+  const std::string command = "run --robot '" + robot + "' --package-path '" + kBravoPackage +
+                              "' --model density --model-opt resolution=0.05 --objective rms --solver ipopt --plot-format png --quiet";
+  const test::CommandResult run = test::run_cli(command + " --urdf-out '" + (dir / "d.urdf").string() + "' --output '" +
+                                                (dir / "result.json").string() + "' --plot '" + (dir / "figs").string() + "'");
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
   CHECK(run.output.find("Density field per link") != std::string::npos);
@@ -263,7 +263,7 @@ TEST_CASE("density: a run on a real arm writes the fields, figures and URDF, rea
   for (Index i = 0; i < written.joint_count(); ++i) {
     const nlohmann::json& link = result["optimized"]["links"][i];
     INFO(link["name"]);
-    const ImageData image = read_vti(dir / "fields" / (given.links[i].name + ".vti"));
+    const ImageData image = read_vti(dir / "figs" / (given.links[i].name + ".vti"));
     const double h = link["density"]["voxel_size"].get<double>();
     CHECK(image.spacing == h);
     CHECK(std::count(image.inside.begin(), image.inside.end(), 1.0) == link["density"]["voxel_count"].get<Index>());
@@ -297,6 +297,20 @@ TEST_CASE("density: a run on a real arm writes the fields, figures and URDF, rea
   INFO(error);
   CHECK(model != nullptr);
   if (model) mj_deleteModel(model);
+
+  // --density-out DIR takes the fields there, the figures staying in the --plot directory.
+  const auto other = test::fresh_directory("density_run_fields");
+  const test::CommandResult elsewhere = test::run_cli(command + " --density-out '" + (other / "fields").string() +
+                                                      "' --plot '" + (other / "figs").string() + "'");
+  INFO(elsewhere.output);
+  REQUIRE(elsewhere.exit_code == 0);
+  for (Index i = 0; i < given.joint_count(); ++i) {
+    const std::string& name = given.links[i].name;
+    CHECK(std::filesystem::exists(other / "fields" / (name + ".vti")));
+    CHECK_FALSE(std::filesystem::exists(other / "figs" / (name + ".vti")));
+    CHECK(std::filesystem::exists(other / "figs" / ("density_" + name + ".png")));
+  }
+  std::filesystem::remove_all(other);
 }
 
 TEST_CASE("density: the UR5's link cylinders (data/robots/ur5.yaml geometry:) hold its stated inertias, and its density design is certified and read back") {

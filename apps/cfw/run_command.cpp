@@ -49,13 +49,18 @@ void declare_density_outputs(OutputTransaction& outputs, const InputOptions& inp
   if (figures) plot::declare_figures(outputs, *figures, density_output::figure_stems(robot), "--plot");
 }
 
-// --density-out needs a model with a density field: asked before the solve (the model's field at
-// its start point), so that a run is not spent on outputs that cannot be written.
-void check_density_model(const PluginRegistry& registry, const InputOptions& input, const OptimizationRequest& request) {
-  if (input.density_directory.empty()) return;
+// Whether the model gives a density field (asked at its start point, before the solve).
+bool gives_density_field(const PluginRegistry& registry, const OptimizationRequest& request) {
   const std::shared_ptr<Model> model = registry.create_model(request.model, request.model_options);
   const Parametrisation parametrisation = model->parametrise(request.robot);
-  if (!model->density_field(parametrisation.start, 0))
+  return model->density_field(parametrisation.start, 0).has_value();
+}
+
+// --density-out needs a model with a density field: asked before the solve, so that a run is not
+// spent on outputs that cannot be written.
+void check_density_model(const PluginRegistry& registry, const InputOptions& input, const OptimizationRequest& request) {
+  if (input.density_directory.empty()) return;
+  if (!gives_density_field(registry, request))
     throw InputError(
         fmt::format("--density-out: model {} gives no density field (the density model does)", request.model));
 }
@@ -189,8 +194,8 @@ void add_run_options(CLI::App& command, RunArguments& run) {
       ->check(cli::positive_number);
   add_plot_options(command, run.plot, kReactionFiguresHelp);
   command.add_option("--density-out", run.input.density_directory,
-                     "a density model's field per link as VTK image data (DIR/LINK.vti, ParaView); with --plot also a "
-                     "figure per link (density_LINK)")
+                     "a density model's field per link as VTK image data (DIR/LINK.vti, ParaView; default with --plot: "
+                     "its directory); with --plot also a figure per link (density_LINK)")
       ->check(outputs::non_empty_path());
   CLI::Option* quiet = command.add_flag("--quiet", run.display.quiet, "no progress line on the terminal while solving");
   command.add_flag("--verbose", run.display.verbose,
@@ -200,10 +205,14 @@ void add_run_options(CLI::App& command, RunArguments& run) {
 }
 
 int run_command(const RunArguments& run) {
-  const InputOptions& input = run.input;
+  InputOptions input = run.input;
   const std::optional<plot::Options> figure_request = drawable_figures(run.plot);
   const PluginRegistry registry(input.plugin_path, {input.allow_untrusted_plugins});
   const OptimizationRequest request = run_request(run);
+  // --plot DIR with a model that has a density field: its fields and figures go to DIR too, unless
+  // --density-out names another directory (docs/density.md).
+  if (input.density_directory.empty() && figure_request && gives_density_field(registry, request))
+    input.density_directory = figure_request->directory;
   OutputTransaction outputs;
   declare_plugin_files(outputs, registry, request);
   declare_outputs(outputs, input, figure_request, {"original.csv", "optimized.csv"});
