@@ -71,7 +71,8 @@ cfw_layer(problem
 cfw_layer(certificate HEADERS certificate.hpp SOURCES src/certificate/certificate.cpp
   USES cfw_problem cfw_cholmod)
 # Finding, loading (Boost.DLL, only here) and checking plugins.
-cfw_layer(plugin_host HEADERS registry.hpp SOURCES src/plugin_host/registry.cpp
+cfw_layer(plugin_host HEADERS registry.hpp registry_objectives.hpp
+  SOURCES src/plugin_host/registry.cpp src/plugin_host/registry_objectives.cpp
   USES cfw_problem Boost::boost OpenSSL::Crypto)
 target_compile_definitions(cfw_plugin_host PRIVATE BOOST_DLL_USE_STD_FS)
 # One optimization run: set-up, start point, solve, judgement, certificate, direct evaluation.

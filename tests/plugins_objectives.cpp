@@ -8,6 +8,7 @@
 #include <cfw/problem.hpp>
 #include <cfw/reactions.hpp>
 #include <cfw/registry.hpp>
+#include <cfw/registry_objectives.hpp>
 
 #include <doctest/doctest.h>
 
@@ -20,17 +21,6 @@ using namespace cfw;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-class Factory final : public ObjectiveFactory {
- public:
-  explicit Factory(const PluginRegistry& registry) : registry_(registry) {}
-  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
-    return registry_.create_objective(name, options);
-  }
-
- private:
-  const PluginRegistry& registry_;
-};
 
 // An objective prepared, as the kernel does it, on a robot, a trajectory and a parametrisation.
 struct Prepared {
@@ -62,7 +52,7 @@ Prepared prepare(const Robot& robot, const Trajectory& trajectory, const std::st
   p.regressor = std::make_unique<Regressor>(robot, trajectory);
   p.parametrisation = parametrisation;
   p.objective = registry.create_objective(name, options);
-  p.objective->use_factory(Factory(registry));
+  p.objective->use_factory(RegistryObjectives(registry));
   p.objective = test::composed(p.objective, *p.regressor, p.parametrisation);
   return p;
 }
@@ -492,10 +482,10 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
     CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor)), bad.message, OptionError);
   }
   const auto sum = registry.create_objective("sum", {{"terms", "rms"}, {"term.rms.moment", "bearing"}});
-  CHECK_THROWS_WITH_AS(sum->use_factory(Factory(registry)), doctest::Contains("objective rms: option moment=bearing is invalid"),
+  CHECK_THROWS_WITH_AS(sum->use_factory(RegistryObjectives(registry)), doctest::Contains("objective rms: option moment=bearing is invalid"),
                        OptionError);
   const auto unknown = registry.create_objective("sum", {{"terms", "rms,peak"}});
-  CHECK_THROWS_AS(unknown->use_factory(Factory(registry)), PluginError);
+  CHECK_THROWS_AS(unknown->use_factory(RegistryObjectives(registry)), PluginError);
   const auto not_ready = registry.create_objective("sum", {{"terms", "rms"}});
   CHECK_THROWS_WITH(not_ready->prepare(ReactionModel(regressor)), doctest::Contains("use_factory() was not called"));
 }

@@ -5,6 +5,7 @@
 #include <cfw/error.hpp>
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
+#include <cfw/registry_objectives.hpp>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -144,17 +145,6 @@ void check_ordered(Report& report, const std::string& plugin, const Vector& lowe
       return;
     }
 }
-
-class RegistryObjectives final : public ObjectiveFactory {
- public:
-  explicit RegistryObjectives(const PluginRegistry& registry) : registry_(registry) {}
-  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
-    return registry_.create_objective(name, options);
-  }
-
- private:
-  const PluginRegistry& registry_;
-};
 
 // The solver reference problems: f(x) = |x - target|^2 / 2 over six variables, each constraint
 // type acting on variables of its own so that the solution is known in closed form:

@@ -5,6 +5,7 @@
 #include <cfw/optimization.hpp>
 #include <cfw/problem.hpp>
 #include <cfw/reactions.hpp>
+#include <cfw/registry_objectives.hpp>
 
 #include <Eigen/QR>
 #include <fmt/format.h>
@@ -20,17 +21,6 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-class RegistryObjectives : public ObjectiveFactory {
- public:
-  explicit RegistryObjectives(const PluginRegistry& registry) : registry_(registry) {}
-  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
-    return registry_.create_objective(name, options);
-  }
-
- private:
-  const PluginRegistry& registry_;
-};
-
 // Refuses a problem the solver cannot take, naming what it has.
 void check_capabilities(const Problem& problem, const SolverCapabilities& can, const std::string& solver) {
   Index bounded = 0, linear = 0, nonlinear = 0, equalities = 0;
