@@ -145,8 +145,8 @@ class SparseObjective final : public Objective {
 // x = clamp(start - gradient), exact for the reference problems' f = |x - c|^2 / 2.
 class IgnoresConstraints final : public Solver {
  public:
-  SolverSummary solve(const Problem& problem) override {
-    SolverSummary summary;
+  SolverResult solve(const Problem& problem) override {
+    SolverResult summary;
     summary.status = SolverStatus::converged;
     summary.x = (problem.start() - problem.gradient(problem.start())).cwiseMax(problem.lower()).cwiseMin(problem.upper());
     return summary;
@@ -157,7 +157,7 @@ class Silent final : public Solver {
  public:
   explicit Silent(const Options&) {}
   static PluginInfo info() { return {PluginKind::solver, "silent", "1.0.0", "a solver that does nothing", {}, ""}; }
-  SolverSummary solve(const Problem&) override { return {}; }
+  SolverResult solve(const Problem&) override { return {}; }
 };
 
 // min s subject to |x|^2 - s <= 0: an epigraph whose auxiliary_start is `slack` above the

@@ -21,16 +21,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-class Factory final : public ObjectiveFactory {
- public:
-  explicit Factory(const PluginRegistry& registry) : registry_(registry) {}
-  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
-    return registry_.create_objective(name, options);
-  }
-
- private:
-  const PluginRegistry& registry_;
-};
+using Factory = RegistryObjectives;  // the kernel's (cfw/optimization.hpp)
 
 // An objective prepared, as the kernel does it, on a robot, a trajectory and a parametrisation.
 struct Prepared {

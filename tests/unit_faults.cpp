@@ -286,14 +286,14 @@ TEST_CASE("faults: ipopt and nlopt stop by themselves at Problem's time limit wi
     const auto start = std::chrono::steady_clock::now();
     // Only the solver's own limit: cfw's stop is never reached.
     problem.set_time_limit(start + std::chrono::milliseconds(200), std::chrono::steady_clock::time_point::max());
-    const SolverSummary summary = instance->solve(problem);
+    const SolverResult summary = instance->solve(problem);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    INFO(summary.full());
+    INFO(summary.message);
     CHECK(summary.status == SolverStatus::time_limit);
     CHECK(seconds >= 0.2);
     CHECK(seconds < 0.6);
     CHECK(summary.x.size() == 2);
-    CHECK(summary.objective < 24.2);  // below f at the start, (1 + 1.2)^2 + 100 (1 - 1.44)^2 = 24.2
+    CHECK(problem.objective(summary.x) < 24.2);  // below f at the start, (1 + 1.2)^2 + 100 (1 - 1.44)^2 = 24.2
   }
 }
 

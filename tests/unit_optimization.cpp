@@ -204,7 +204,7 @@ TEST_CASE("optimization: ipopt takes a sparse constraint Jacobian, and a pattern
   const Problem problem(free_variables(4), objective);
   CHECK(problem.nonlinear_jacobian_nonzeros() == 18);  // 3 per row, not 5
   const auto ipopt = PluginRegistry().create_solver("ipopt", {});
-  const SolverSummary summary = ipopt->solve(problem);
+  const SolverResult summary = ipopt->solve(problem);
   REQUIRE(is_success(summary.status));
   // The larger circle is the first triangle's circumcircle: centre (1, 0.41667), R^2 = 1.17361.
   const double centre_y = (1.5 * 1.5 - 1) / (2 * 1.5);
@@ -282,4 +282,74 @@ TEST_CASE("optimization: the start is the robot as given, or the nearest non-neg
   // The fit depends on the parametrisation and the original alone.
   const StartPoint again = nearest_design(p, original);
   CHECK((again.x - start.x).norm() <= 1e-12 * start.x.norm());
+}
+
+TEST_CASE("optimization steps: load_plugins loads the evaluated objective; design_space and link_designs round-trip") {
+  const PluginRegistry registry;
+  OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  request.evaluation = Evaluation::direct;
+  const LoadedPlugins direct = load_plugins(registry, request);
+  REQUIRE(direct.entries.size() == 3);
+  CHECK(direct.entries[1].info.name == "rms_direct");
+  CHECK(direct.objective_plugin.rfind("objective rms_direct (", 0) == 0);
+  CHECK(direct.model_plugin.rfind("model sevenpoint (", 0) == 0);
+
+  const Regressor regressor(request.robot, request.trajectory);
+  const ReactionModel reactions(regressor);
+  const auto model = registry.create_model("sevenpoint", {});
+  const DesignSpace space =
+      design_space(parametrise(*model, "model sevenpoint", request.robot), reactions, request.robot.inertial_parameters());
+  // The paper's signed problem has flat directions (the scaled reduction); the start maps back.
+  REQUIRE(space.reduction.has_value());
+  CHECK(space.pinned_directions() > 0);
+  CHECK(space.solved.variable_count() + space.pinned_directions() == space.model.variable_count());
+  Vector with_auxiliary(space.solver_start.size() + 2);
+  with_auxiliary << space.solver_start, 3.5, -1;
+  const Vector point = space.model_point(with_auxiliary);
+  REQUIRE(point.size() == space.model.variable_count() + 2);
+  CHECK((point.head(space.model.variable_count()) - space.start.x).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(point.tail(2) == Vector(with_auxiliary.tail(2)));
+  // At the start (equimomental) every link is the robot's own.
+  const std::vector<LinkDesign> links = link_designs(*model, "model sevenpoint", request.robot, space.model, space.start.x);
+  REQUIRE(links.size() == 6);
+  const Vector original = request.robot.inertial_parameters();
+  for (Index i = 0; i < 6; ++i) {
+    CHECK((links[i].parameters - original.segment<10>(i * kLinkParameters)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(links[i].point_masses.size() == 7);
+  }
+}
+
+TEST_CASE("optimization steps: solve_once measures what the kernel reports; judge overrules a claim at the start") {
+  const PluginRegistry registry;
+  const OptimizationRequest request = test::paper_request("sevenpoint", "rms", "ipopt");
+  const Regressor regressor(request.robot, request.trajectory);
+  const Parametrisation parametrisation = registry.create_model("sevenpoint", {{"nonnegative", "true"}})->parametrise(request.robot);
+  const auto objective = test::composed(registry.create_objective("rms", {}), regressor, parametrisation);
+  const Problem problem(parametrisation, *objective, "objective rms", parametrisation.start);
+  const auto solver = registry.create_solver("ipopt", {});
+  std::vector<bool> observed;
+  SolveLimits limits;
+  limits.observe = [&observed](bool on) { observed.push_back(on); };
+  SolverSummary summary = solve_once(*solver, "solver ipopt", problem, limits);
+  CHECK(observed == std::vector<bool>{true, false});
+  REQUIRE(is_success(summary.status));
+  CHECK(summary.solver == "ipopt");
+  CHECK(summary.evaluations.objective > 0);
+  CHECK(summary.evaluations.gradient > 0);
+  CHECK(summary.seconds > 0);
+  CHECK(summary.x.size() == problem.variable_count());
+  // The kernel's verdict: the solver's optimum certifies; the start claimed as converged does not.
+  summary.initial_objective = problem.objective(problem.start());
+  Certificate certificate;
+  CHECK(judge(summary, certificate, problem, *objective, "objective rms") == SolverStatus::converged);
+  CHECK(summary.status == SolverStatus::converged);
+  CHECK(certificate.certified());
+  CHECK(summary.objective == doctest::Approx(problem.objective(summary.x)).epsilon(1e-15));
+  SolverSummary at_start;
+  at_start.status = SolverStatus::converged;
+  at_start.x = problem.start();
+  at_start.initial_objective = summary.initial_objective;
+  CHECK(judge(at_start, certificate, problem, *objective, "objective rms") == SolverStatus::converged);
+  CHECK(at_start.status == SolverStatus::stalled);
+  CHECK(at_start.message.find("is not below the start's") != std::string::npos);
 }

@@ -62,12 +62,11 @@ class GradientDescent final : public cfw::Solver {
     return can;
   }
 
-  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+  cfw::SolverResult solve(const cfw::Problem& problem) override {
     const auto project = [&](const Vector& x) { return Vector(x.cwiseMax(problem.lower()).cwiseMin(problem.upper())); };
-    cfw::SolverSummary summary;
+    cfw::SolverResult summary;
     Vector x = project(problem.start());
     double f = problem.objective(x);
-    summary.initial_objective = f;
     summary.status = cfw::SolverStatus::iteration_limit;
     summary.backend_status = "MAX_ITER";
     double step = initial_step_;
@@ -113,7 +112,6 @@ class GradientDescent final : public cfw::Solver {
       summary.iterations = k + 1;
     }
     summary.x = x;
-    summary.objective = f;
     return summary;
   }
 

@@ -145,17 +145,6 @@ void check_ordered(Report& report, const std::string& plugin, const Vector& lowe
     }
 }
 
-class RegistryObjectives final : public ObjectiveFactory {
- public:
-  explicit RegistryObjectives(const PluginRegistry& registry) : registry_(registry) {}
-  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override {
-    return registry_.create_objective(name, options);
-  }
-
- private:
-  const PluginRegistry& registry_;
-};
-
 // The solver reference problems: f(x) = |x - target|^2 / 2 over six variables, each constraint
 // type acting on variables of its own so that the solution is known in closed form:
 //   bounds               -1 <= x0 <= 1                 target 2        x0* = 1
@@ -242,7 +231,7 @@ Report solve_reference(const std::string& plugin, Solver& solver, const Referenc
   const Problem problem(p, objective);
 
   const std::string what = fmt::format("reference problem '{}'", spec.name);
-  SolverSummary summary;
+  SolverResult summary;
   if (!guarded(report, plugin, "solve", fmt::format("solve() on the {}", what), [&] { summary = solver.solve(problem); }))
     return report;
   if (summary.x.size() != problem.variable_count()) {
@@ -805,8 +794,7 @@ Report check_plugin(const PluginRegistry& registry, PluginKind kind, const std::
       std::unique_ptr<Regressor> regressor;
       if (!guarded(report, plugin, "setup", "setting up model " + settings.model, [&] {
             model = registry.create_model(settings.model, settings.model_options);
-            parametrisation = model->parametrise(settings.robot);
-            validate(parametrisation);
+            parametrisation = parametrise(*model, label(PluginKind::model, settings.model), settings.robot);
             regressor = std::make_unique<Regressor>(settings.robot, trajectory_for(settings));
           }))
         break;

@@ -5,12 +5,16 @@
 #include <cfw/certificate.hpp>
 #include <cfw/dynamics.hpp>
 #include <cfw/model.hpp>
+#include <cfw/problem.hpp>
+#include <cfw/reactions.hpp>
 #include <cfw/registry.hpp>
 #include <cfw/robot.hpp>
 #include <cfw/solver.hpp>
 #include <cfw/trajectory.hpp>
 
+#include <chrono>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,6 +113,82 @@ struct OptimizationResult {
 
   bool all_realizable() const;
 };
+
+// --- The steps of optimize(), in order; each can be used (and is tested) on its own, and the
+// conformance checks (cfw/conformance.hpp) share the set-up.
+
+// The objectives of a registry by name (Objective::use_factory, for objectives made of others).
+class RegistryObjectives final : public ObjectiveFactory {
+ public:
+  explicit RegistryObjectives(const PluginRegistry& registry) : registry_(registry) {}
+  std::shared_ptr<Objective> create(const std::string& name, const OptionAssignments& options) const override;
+
+ private:
+  const PluginRegistry& registry_;
+};
+
+// A request's three plugins, created with their options validated, before any computation. The
+// objective is the evaluated one (evaluated_objective).
+struct LoadedPlugins {
+  std::shared_ptr<Model> model;
+  std::shared_ptr<Objective> objective;
+  std::shared_ptr<Solver> solver;
+  std::vector<PluginEntry> entries;                           // model, objective, solver
+  std::string model_plugin, objective_plugin, solver_plugin;  // plugin_label()s, for messages
+};
+LoadedPlugins load_plugins(const PluginRegistry& registry, const OptimizationRequest& request);
+
+// The model's parametrisation of `robot`, validated (PluginError naming `model_plugin`).
+Parametrisation parametrise(Model& model, const std::string& model_plugin, const Robot& robot);
+
+// Where the solver works: the model's parametrisation with the directions that change no
+// reaction pinned at the start (pin_insensitive_directions), and the start point.
+struct DesignSpace {
+  Parametrisation model;               // as the model gives it
+  std::optional<Reduction> reduction;  // none: the solved variables are the model's
+  Parametrisation solved;              // what the solver sees
+  StartPoint start;                    // in the model's variables (nearest_design)
+  Vector solver_start;                 // the start in the solved variables
+  Index pinned_directions() const;
+  // A point of the solved variables (then auxiliary ones) in the model's variables (then the same auxiliaries).
+  Vector model_point(const Vector& x) const;
+};
+DesignSpace design_space(const Parametrisation& model_parametrisation, const ReactionModel& reactions,
+                         const Vector& original_parameters);
+
+// Refuses (OptionError) a problem the solver cannot take, naming `solver` and what the problem has.
+void check_capabilities(const Problem& problem, const SolverCapabilities& can, const std::string& solver);
+
+// The time limit of a solve (OptimizationRequest::time_limit): solvers are told `limit`, and
+// Problem's evaluations throw past `stop`. `observe(true/false)` brackets the solver's call.
+struct SolveLimits {
+  double seconds = 0;  // 0: none
+  std::chrono::steady_clock::time_point limit = std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point stop = std::chrono::steady_clock::time_point::max();
+  std::function<void(bool)> observe;
+};
+// One solve from problem.start(): the solver's result (or, stopped by cfw at the time limit, the
+// best point evaluated), its point checked (PluginError naming `solver_plugin` when it is not
+// finite or of the problem's size), with the evaluations and seconds the kernel measured.
+SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, const Problem& problem,
+                         const SolveLimits& limits);
+// Constraint screening (Objective::update_working_set): after a successful solve, the rows the
+// point violates are added and the problem re-solved from it by `solve`, until the working set
+// settles (else iteration_limit after kMaxScreeningRounds); `summary` becomes the rounds' total.
+void solve_screened(SolverSummary& summary, std::optional<Problem>& problem, Objective& objective,
+                    const std::string& objective_plugin, const Parametrisation& parametrisation,
+                    const std::function<SolverSummary(const Problem&)>& solve);
+// The kernel's verdict on the solver's point: x at its tight auxiliaries (Objective::
+// auxiliary_start), its violation and objective, the certificate (its contract checked) and the
+// status judged_status gives against summary.initial_objective (the start's). Returns the
+// status the solver claimed.
+SolverStatus judge(SolverSummary& summary, Certificate& certificate, const Problem& problem, const Objective& objective,
+                   const std::string& objective_plugin);
+// Each link's design at the model's variables `model_x`: parameters, mass properties, the model's
+// point masses and density field (PluginError naming `model_plugin` when they are not finite or
+// do not fit), realizability.
+std::vector<LinkDesign> link_designs(const Model& model, const std::string& model_plugin, const Robot& robot,
+                                     const Parametrisation& model_parametrisation, const Vector& model_x);
 
 // Throws InputError, OptionError or PluginError for set-up faults and misbehaving plugins (each
 // call into a plugin goes through call_plugin or Problem, cfw/boundary.hpp); a solver that does

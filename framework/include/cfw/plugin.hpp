@@ -22,7 +22,7 @@ namespace cfw {
 //    removed, reordered or with another signature (the vtable layout is the ABI);
 //  - a type passed across the boundary changes layout: PluginInfo, OptionSpec, Options, Robot,
 //    Link, Trajectory, Parametrisation, LinearConstraints, PointMass, ReactionModel,
-//    NonlinearConstraintBounds, Problem, SolverCapabilities, SolverSummary, the exceptions, or
+//    NonlinearConstraintBounds, Problem, SolverCapabilities, SolverResult, the exceptions, or
 //    the Eigen types of types.hpp;
 //  - a contract changes meaning (the order of the ten inertial parameters, frames, what x holds).
 // Not a bump: new free functions or headers in libcfw (e.g. conformance.hpp), new plugins, kernel
@@ -35,7 +35,9 @@ namespace cfw {
 // Version 4: OptionSpec::file and PluginInfo::native_file_options (files options name), OptionSpec::range
 // (declared option ranges), SolverCapabilities::reentrant and shared_state; Link and Robot
 // gained the file's joints (FileJoint, limits, mimic) and locked joints; Model::density_field
-// (DensityField) for density models.
+// (DensityField) for density models; Objective::moment_mode, Model::realizable_variant,
+// SolverCapabilities::log_option (the kernel reads no plugin option by name); Solver::solve returns
+// a SolverResult (the kernel's SolverSummary adds what it measures).
 inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };

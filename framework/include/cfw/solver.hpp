@@ -1,4 +1,5 @@
-// Solver: minimises an assembled Problem and reports what happened in a Summary.
+// Solver: minimises an assembled Problem and returns what happened (SolverResult); the kernel
+// reports it with what it measured (SolverSummary).
 #pragma once
 
 #include <cfw/problem.hpp>
@@ -33,19 +34,26 @@ struct IterationRecord {
   double constraint_violation = 0;
 };
 
-struct SolverSummary {
-  std::string solver;             // plugin name (and algorithm)
+// What a solver returns: its own account of the solve, nothing the kernel measures.
+struct SolverResult {
+  std::string solver;             // plugin name and algorithm ("nlopt slsqp"); empty: the plugin's name
   SolverStatus status = SolverStatus::failed;
   std::string backend_status;     // e.g. "Solve_Succeeded", "NLOPT_FTOL_REACHED"
   std::string message;
-  double initial_objective = 0;
-  double objective = 0;
   Vector x;                       // best point found (model variables then auxiliary ones)
   long iterations = 0;
+  std::vector<IterationRecord> history;
+};
+
+// What the kernel reports of a solve (OptimizationResult::summary): the solver's result, with
+// status and message as the kernel judged them and x at the tight auxiliaries in the model's
+// variables, and what the kernel measured around it. The certificate is OptimizationResult's.
+struct SolverSummary : SolverResult {
+  double initial_objective = 0;   // at the start point
+  double objective = 0;           // at x
   EvaluationCounts evaluations;
   double seconds = 0;             // wall time of the solve
   double constraint_violation = 0;
-  std::vector<IterationRecord> history;
   // A screened solve (Objective::update_working_set): the constraint rows the solver saw in each
   // round, the last being the final working set; empty without screening. iterations,
   // evaluations and seconds are then the rounds' totals.
@@ -88,9 +96,9 @@ class Solver {
  public:
   virtual ~Solver();
   virtual SolverCapabilities capabilities() const { return {}; }
-  // Never throws for numerical trouble: the outcome goes in the summary. The kernel fills
-  // solver, evaluations, seconds and constraint_violation afterwards.
-  virtual SolverSummary solve(const Problem& problem) = 0;
+  // Never throws for numerical trouble: the outcome goes in the result. The kernel measures the
+  // rest (objective values, counts, times, violation: SolverSummary).
+  virtual SolverResult solve(const Problem& problem) = 0;
 };
 
 }  // namespace cfw

@@ -543,7 +543,7 @@ class IpoptSolver : public cfw::Solver {
     return can;
   }
 
-  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+  cfw::SolverResult solve(const cfw::Problem& problem) override {
     if (!hessian_approximation_given_) {
       application_->Options()->SetStringValue("hessian_approximation",
                                               problem.has_hessian() ? "exact" : "limited-memory");
@@ -554,7 +554,7 @@ class IpoptSolver : public cfw::Solver {
         throw cfw::OptionError(kOwner + ": ipopt.hessian_approximation=exact, but the objective has no Hessian");
     }
 
-    cfw::SolverSummary summary;
+    cfw::SolverResult summary;
     summary.solver = "ipopt";
     summary.x = problem.start();
     Number lower_infinity = -1e19, upper_infinity = 1e19;
@@ -579,7 +579,6 @@ class IpoptSolver : public cfw::Solver {
     const Ipopt::SmartPtr<Ipopt::TNLP> owner = adapter;  // Ipopt's reference count owns it
 
     try {
-      summary.initial_objective = summary.objective = problem.objective(problem.start());
       errors_->take();
       const Ipopt::ApplicationReturnStatus status = application_->OptimizeTNLP(owner);
       if (adapter->error()) std::rethrow_exception(adapter->error());
@@ -602,12 +601,7 @@ class IpoptSolver : public cfw::Solver {
       summary.message = std::string("exception during the solve: ") + error.what();
     }
 
-    if (adapter->finalized()) {
-      summary.x = adapter->solution();
-      // Ipopt's own value belongs to the iterate before it is moved back into the original
-      // bounds (honor_original_bounds), and is 0 after some failures: evaluate at x instead.
-      summary.objective = problem.objective(summary.x);
-    }
+    if (adapter->finalized()) summary.x = adapter->solution();
     summary.history = std::move(adapter->history());
     // Iteration 0 is the starting point, so the last index is the number of iterations taken.
     if (!summary.history.empty()) summary.iterations = summary.history.back().iteration;

@@ -298,19 +298,18 @@ class NloptSolver : public cfw::Solver {
     return can;
   }
 
-  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+  cfw::SolverResult solve(const cfw::Problem& problem) override {
     const cfw::Index n = problem.variable_count();
     Run run(problem, constraint_tol_);
     RowBlock inequalities, equalities;
     inequalities.run = equalities.run = &run;
     split_rows(problem, inequalities, equalities);
 
-    cfw::SolverSummary summary;
+    cfw::SolverResult summary;
     summary.solver = std::string("nlopt ") + algorithm_.name +
                      (algorithm_.algorithm == nlopt::AUGLAG ? std::string("+") + local_algorithm_.name : "");
     summary.x = problem.start();
     try {
-      summary.initial_objective = summary.objective = problem.objective(problem.start());
       nlopt::opt optimizer(algorithm_.algorithm, static_cast<unsigned>(n));  // callbacks point at it: never moved
       run.optimizer = &optimizer;
       configure(optimizer, problem, run, inequalities, equalities);
@@ -323,7 +322,6 @@ class NloptSolver : public cfw::Solver {
         summary.backend_status = result_name(result);
         summary.message = result_message(result);
         summary.x = Eigen::Map<const cfw::Vector>(x.data(), n);
-        summary.objective = objective;
         const double violation = problem.constraint_violation(summary.x);
         const bool best_feasible = run.has_best && run.best_violation <= constraint_tol_;
         if (best_feasible && violation > constraint_tol_) {
@@ -437,13 +435,12 @@ class NloptSolver : public cfw::Solver {
     for (const auto& [name, value] : native_) optimizer.set_param(name.c_str(), value);
   }
 
-  static void keep_best(cfw::SolverSummary& summary, const Run& run) {
+  static void keep_best(cfw::SolverResult& summary, const Run& run) {
     if (!run.has_best) return;
     summary.x = run.best_x;
-    summary.objective = run.best_objective;
   }
 
-  static void fail(cfw::SolverSummary& summary, const Run& run, const char* backend_status,
+  static void fail(cfw::SolverResult& summary, const Run& run, const char* backend_status,
                    const std::string& message) {
     summary.status = cfw::SolverStatus::failed;
     summary.backend_status = backend_status;
