@@ -28,7 +28,7 @@ TEST_CASE("plugins: the shipped plugins are found beside libcfw, with their opti
   }
   // Every plugin built from plugins/, in search order (kind, then name).
   CHECK(names == std::vector<std::string>{"model/cloud", "model/counterweight", "model/density", "model/eightpoint", "model/fourpoint",
-                                          "model/sevenpoint", "objective/harmonic", "objective/max", "objective/rms",
+                                          "model/sevenpoint", "objective/harmonic", "objective/max", "objective/rms", "objective/rms_direct",
                                           "objective/sum", "objective/torque", "solver/ipopt", "solver/nlopt"});
   CHECK(registry.find(PluginKind::solver, "ipopt").info.native_option_prefix == "ipopt");
 }
@@ -84,7 +84,7 @@ TEST_CASE("plugins: a plugin that exits, crashes, aborts or throws while loading
                        PluginError);
   // The survey lists every plugin that loads and names each file that does not.
   const PluginSurvey survey = registry.survey();
-  CHECK(survey.plugins.size() == 13);
+  CHECK(survey.plugins.size() == 14);
   std::vector<std::string> failed;
   for (const PluginFailure& failure : survey.failures) failed.push_back(fs::path(failure.file).filename().string());
   CHECK(failed == std::vector<std::string>{"cfw_model_abort.so", "cfw_model_exit.so", "cfw_model_info_throws.so",
