@@ -435,7 +435,7 @@ TEST_CASE("sum: the terms' values, auxiliary variables and constraints are combi
 
 TEST_CASE("objectives: each reports the moment it measures, torque none, sum its terms'") {
   const PluginRegistry registry;
-  const Factory factory(registry);
+  const RegistryObjectives factory(registry);
   const auto mode = [&](const std::string& name, const OptionAssignments& options) {
     const auto objective = registry.create_objective(name, options);
     objective->use_factory(factory);

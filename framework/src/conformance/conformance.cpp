@@ -232,7 +232,7 @@ Report solve_reference(const std::string& plugin, Solver& solver, const Referenc
   const Problem problem(p, objective);
 
   const std::string what = fmt::format("reference problem '{}'", spec.name);
-  SolverSummary summary;
+  SolverResult summary;
   if (!guarded(report, plugin, "solve", fmt::format("solve() on the {}", what), [&] { summary = solver.solve(problem); }))
     return report;
   if (summary.x.size() != problem.variable_count()) {
@@ -795,8 +795,7 @@ Report check_plugin(const PluginRegistry& registry, PluginKind kind, const std::
       std::unique_ptr<Regressor> regressor;
       if (!guarded(report, plugin, "setup", "setting up model " + settings.model, [&] {
             model = registry.create_model(settings.model, settings.model_options);
-            parametrisation = model->parametrise(settings.robot);
-            validate(parametrisation);
+            parametrisation = parametrise(*model, label(PluginKind::model, settings.model), settings.robot);
             regressor = std::make_unique<Regressor>(settings.robot, trajectory_for(settings));
           }))
         break;

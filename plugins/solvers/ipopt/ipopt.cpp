@@ -618,7 +618,7 @@ class IpoptSolver : public cfw::Solver {
     return can;
   }
 
-  cfw::SolverSummary solve(const cfw::Problem& problem) override {
+  cfw::SolverResult solve(const cfw::Problem& problem) override {
     if (!hessian_approximation_given_) {
       application_->Options()->SetStringValue("hessian_approximation",
                                               problem.has_hessian() ? "exact" : "limited-memory");
@@ -629,7 +629,7 @@ class IpoptSolver : public cfw::Solver {
         throw cfw::OptionError(kOwner + ": ipopt.hessian_approximation=exact, but the objective has no Hessian");
     }
 
-    cfw::SolverSummary summary;
+    cfw::SolverResult summary;
     summary.solver = "ipopt";
     summary.x = problem.start();
     Number lower_infinity = -1e19, upper_infinity = 1e19;
@@ -658,7 +658,6 @@ class IpoptSolver : public cfw::Solver {
 
     std::string note;  // how the working set ended
     try {
-      summary.initial_objective = summary.objective = problem.objective(problem.start());
       errors_->take();
       const Ipopt::ApplicationReturnStatus status =
           working_set ? solve_over_working_set(owner, *lifted_adapter, problem, note) : application_->OptimizeTNLP(owner);
@@ -682,12 +681,7 @@ class IpoptSolver : public cfw::Solver {
       summary.message = std::string("exception during the solve: ") + error.what();
     }
 
-    if (adapter->finalized()) {
-      summary.x = adapter->solution();
-      // Ipopt's own value belongs to the iterate before it is moved back into the original
-      // bounds (honor_original_bounds), and is 0 after some failures: evaluate at x instead.
-      summary.objective = problem.objective(summary.x);
-    }
+    if (adapter->finalized()) summary.x = adapter->solution();
     summary.history = std::move(adapter->history());
     // Iteration 0 is the starting point, so the last index is the number of iterations taken.
     if (!summary.history.empty()) summary.iterations = summary.history.back().iteration;
