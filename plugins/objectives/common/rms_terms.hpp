@@ -22,6 +22,26 @@ namespace cfw::objectives {
 // and a larger one can make the weighted sum overflow to inf.
 inline const OptionRange kWeightRange = at_least(0, 1e6);
 
+// A per-joint weight option (force_weight, moment_weight), `what` naming the quantity it weighs.
+inline OptionSpec weight_option(const char* name, const std::string& what) {
+  return {name, OptionType::real_list, "0.5", "weight of each joint's " + what + ": one value or one per joint", {},
+          kWeightRange};
+}
+
+// The `moment` option of an objective that measures moments, with its help text, and its value.
+inline OptionSpec moment_option(const std::string& help) {
+  return {"moment", OptionType::choice, "full", help, {"full", "constraint"}, {}};
+}
+inline MomentMode moment_mode(const Options& options) {
+  return options.text("moment") == "constraint" ? MomentMode::constraint : MomentMode::full;
+}
+
+// rms's options, which rms_direct shares (both evaluations of one request read the same values).
+inline std::vector<OptionSpec> rms_options() {
+  return {weight_option("force_weight", "RMS force"), weight_option("moment_weight", "RMS moment"),
+          moment_option("full: |n| with the drive torque (the paper); constraint: the part the bearings carry")};
+}
+
 // One value for every item, or one per item (`what`: "joint", "harmonic").
 inline Vector spread_weights(const std::vector<double>& values, const std::string& owner, const char* name, Index count,
                              const char* what = "joint") {

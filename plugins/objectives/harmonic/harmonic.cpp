@@ -40,7 +40,7 @@ class HarmonicObjective final : public cfw::Objective {
       : force_weights_(options.real_list("force_weight")),
         moment_weights_(options.real_list("moment_weight")),
         harmonic_weights_(options.real_list("harmonic_weight")),
-        mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full),
+        mode_(cfw::objectives::moment_mode(options)),
         epigraph_(options.text("form") == "epigraph"),
         floor_(options.real("floor")) {
     if (options.is_given("floor") && !epigraph_)
@@ -67,16 +67,12 @@ class HarmonicObjective final : public cfw::Objective {
             {{"harmonics", OptionType::real_list, "1,2,3",
               "harmonic numbers k (positive integers): c_k = (2/T) int v(t) exp(-2 pi i k t/T) dt over each task", {},
               cfw::at_least(1, 1e6)},
-             {"force_weight", OptionType::real_list, "0.5", "weight of each joint's force amplitudes: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's moment amplitudes: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
+             cfw::objectives::weight_option("force_weight", "force amplitudes"),
+             cfw::objectives::weight_option("moment_weight", "moment amplitudes"),
              {"harmonic_weight", OptionType::real_list, "1", "weight of each listed harmonic: one value or one per harmonic",
               {}, cfw::objectives::kWeightRange},
-             {"moment", OptionType::choice, "full",
-              "full: the moment vector with the drive torque; constraint: the part the bearings carry (and the force "
-              "without its component along a prismatic axis)",
-              {"full", "constraint"}},
+             cfw::objectives::moment_option("full: the moment vector with the drive torque; constraint: the part the "
+                                            "bearings carry (and the force without its component along a prismatic axis)"),
              {"form", OptionType::choice, "epigraph",
               "norm: the sum of norms itself (exact gradient; Hessian where no amplitude vanishes); epigraph: one bound "
               "variable and one smooth convex constraint per amplitude, for optima where amplitudes vanish (Ipopt "

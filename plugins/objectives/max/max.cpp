@@ -60,7 +60,7 @@ class MaxObjective final : public cfw::Objective {
   explicit MaxObjective(const cfw::Options& options)
       : force_weights_(options.real_list("force_weight")),
         moment_weights_(options.real_list("moment_weight")),
-        mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full),
+        mode_(cfw::objectives::moment_mode(options)),
         floor_(options.real("floor")),
         screen_(options.boolean("screen")) {}
 
@@ -71,14 +71,10 @@ class MaxObjective final : public cfw::Objective {
             "1.0.0",
             "weighted sum of the peak (over all samples) reaction force and moment magnitudes at every joint, "
             "in epigraph form: one peak variable per term, one smooth convex constraint per term and sample",
-            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's peak force: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's peak moment: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment", OptionType::choice, "full",
-              "full: |n| with the drive torque (the paper); constraint: the part the bearings carry (and the force "
-              "without its component along a prismatic axis)",
-              {"full", "constraint"}},
+            {cfw::objectives::weight_option("force_weight", "peak force"),
+             cfw::objectives::weight_option("moment_weight", "peak moment"),
+             cfw::objectives::moment_option("full: |n| with the drive torque (the paper); constraint: the part the "
+                                            "bearings carry (and the force without its component along a prismatic axis)"),
              {"floor", OptionType::real, "1e-4",
               "lower bound of every peak variable, in N or N m (the constraint |v|^2/s - s <= 0 needs s > 0); a peak "
               "the optimum would push below it stays at it",

@@ -19,20 +19,14 @@ class RmsObjective final : public cfw::Objective {
   explicit RmsObjective(const cfw::Options& options)
       : force_weights_(options.real_list("force_weight")),
         moment_weights_(options.real_list("moment_weight")),
-        mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full) {}
+        mode_(cfw::objectives::moment_mode(options)) {}
 
   static cfw::PluginInfo info() {
-    using cfw::OptionType;
     return {cfw::PluginKind::objective,
             "rms",
             "1.0.0",
             "weighted sum of the RMS constraint force and moment magnitudes at every joint (eq. 21)",
-            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's RMS force: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's RMS moment: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment", OptionType::choice, "full",
-              "full: |n| with the drive torque (the paper); constraint: the part the bearings carry", {"full", "constraint"}}},
+            cfw::objectives::rms_options(),
             ""};
   }
 

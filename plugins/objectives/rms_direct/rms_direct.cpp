@@ -29,22 +29,16 @@ class RmsDirectObjective final : public cfw::Objective {
   explicit RmsDirectObjective(const cfw::Options& options)
       : force_weights_(options.real_list("force_weight")),
         moment_weights_(options.real_list("moment_weight")),
-        mode_(options.text("moment") == "constraint" ? cfw::MomentMode::constraint : cfw::MomentMode::full) {}
+        mode_(cfw::objectives::moment_mode(options)) {}
 
   // rms's options, as rms declares them: both evaluations of one request read the same values.
   static cfw::PluginInfo info() {
-    using cfw::OptionType;
     return {cfw::PluginKind::objective,
             "rms_direct",
             "1.0.0",
             "rms (eq. 21) by direct Newton-Euler over every sample at every evaluation, finite-difference gradients "
             "(--evaluation direct)",
-            {{"force_weight", OptionType::real_list, "0.5", "weight of each joint's RMS force: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment_weight", OptionType::real_list, "0.5", "weight of each joint's RMS moment: one value or one per joint",
-              {}, cfw::objectives::kWeightRange},
-             {"moment", OptionType::choice, "full",
-              "full: |n| with the drive torque (the paper); constraint: the part the bearings carry", {"full", "constraint"}}},
+            cfw::objectives::rms_options(),
             ""};
   }
 
