@@ -19,6 +19,9 @@ cmake --build "$build" -j"$(nproc)" >> "$log" 2>&1 || { tail -50 "$log"; exit 1;
 # its test as well. Exit code 86 tells a sanitizer's death apart from cfw's own codes (0-5).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:exitcode=86:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=86:suppressions=$supp"
-export LSAN_OPTIONS="exitcode=86:suppressions=$supp"
+# use_tls=0: GCC 12's LeakSanitizer crashed at exit ("Tracer caught signal 11") reading a thread's
+# dynamic TLS block list, whose entries for unloaded plugin libraries had bogus ranges (DTLS 12 at
+# 0x1b55-0x400002c57, LSAN_OPTIONS=verbosity=1); TLS then stays out of the leak checker's roots.
+export LSAN_OPTIONS="exitcode=86:use_tls=0:suppressions=$supp"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"  # one test per core
 echo "sanitize: the test suite passes under ASan + UBSan ($build)"
