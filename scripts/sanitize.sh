@@ -22,6 +22,7 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=86:suppression
 # use_tls=0: GCC 12's LeakSanitizer crashed at exit ("Tracer caught signal 11") reading a thread's
 # dynamic TLS block list, whose entries for unloaded plugin libraries had bogus ranges (DTLS 12 at
 # 0x1b55-0x400002c57, LSAN_OPTIONS=verbosity=1); TLS then stays out of the leak checker's roots.
-export LSAN_OPTIONS="exitcode=86:use_tls=0:suppressions=$supp"
+# print_suppressions=0: a matched third-party suppression would otherwise print into outputs the tests compare.
+export LSAN_OPTIONS="exitcode=86:use_tls=0:print_suppressions=0:suppressions=$supp"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"  # one test per core
 echo "sanitize: the test suite passes under ASan + UBSan ($build)"
