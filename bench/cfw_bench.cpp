@@ -356,8 +356,17 @@ void large_model(const PluginRegistry& registry, Index per_link, const std::stri
       sink = sink + composed.lifted_gradient(v)[0];
     });
     fmt::print("{:<48} {:>10.3f} us\n", "objective + gradient over phi (what ipopt calls)", 1e6 * lifted);
-    fmt::print("{:<48} {:>10.3f} us\n", "objective + gradient over x (composed, O(nnz))",
-               1e6 * evaluation_seconds(*objective, p.start, 11, 20));
+    // As a solver calls it: the value, then the gradient, at a new point each time (the kernel
+    // keeps the last point's phi, so one point again and again would skip the map product).
+    const Vector moved = 1.001 * p.start;
+    bool at_start = false;
+    const double composed_both = median_seconds(11, 20, [&] {
+      at_start = !at_start;
+      const Vector& x = at_start ? p.start : moved;
+      sink = sink + objective->value(x);
+      sink = sink + objective->gradient(x)[0];
+    });
+    fmt::print("{:<48} {:>10.3f} us\n", "objective + gradient over x (composed)", 1e6 * composed_both);
     fmt::print("{:<48} {:>10}\n", "map non-zeros", p.map.nonZeros());
   }
   const auto started = std::chrono::steady_clock::now();

@@ -353,3 +353,63 @@ TEST_CASE("optimization steps: solve_once measures what the kernel reports; judg
   CHECK(at_start.status == SolverStatus::stalled);
   CHECK(at_start.message.find("is not below the start's") != std::string::npos);
 }
+
+namespace {
+
+// f(phi) = 1/2 phi^T Q phi + c^T phi over the inertial parameters: a stand-in objective plugin
+// whose value and gradient at any phi are known in closed form.
+class QuadraticInPhi final : public Objective {
+ public:
+  QuadraticInPhi(Matrix q, Vector c) : q_(std::move(q)), c_(std::move(c)) {}
+  void prepare(const ReactionModel&) override {}
+  double value(const VectorRef& phi) const override { return 0.5 * phi.dot(q_ * phi) + c_.dot(phi); }
+  Vector gradient(const VectorRef& phi) const override { return q_ * phi + c_; }
+
+ private:
+  Matrix q_;
+  Vector c_;
+};
+
+}  // namespace
+
+TEST_CASE("composed objective: dense link runs, the sparse map and the explicit product agree; a new point gets its own phi") {
+  // Two links; variables 0-3 move link 0, 4-8 link 1, and column 2 is empty (it joins its run).
+  const Index links = 2, variables = 9, np = links * kLinkParameters;
+  Matrix dense = Matrix::Zero(np, variables);
+  for (Index c = 0; c < variables; ++c) {
+    if (c == 2) continue;
+    const Index link = c < 4 ? 0 : 1;
+    for (Index r = 0; r < kLinkParameters; ++r)
+      dense(link * kLinkParameters + r, c) = std::sin(1.0 + 3.0 * static_cast<double>(r) + 7.0 * static_cast<double>(c));
+  }
+  const Matrix a = Matrix::Random(np, np), q = a.transpose() * a + Matrix::Identity(np, np);
+  const Vector c = Vector::LinSpaced(np, -1.0, 2.0);
+  const QuadraticInPhi inner(q, c);
+  const auto expected_value = [&](const Matrix& map, const Vector& offset, const Vector& x) {
+    return inner.value(map * x + offset);
+  };
+  const auto expected_gradient = [&](const Matrix& map, const Vector& offset, const Vector& x) {
+    return Vector(map.transpose() * inner.gradient(map * x + offset));
+  };
+  // The runs path (every column in one link) and the sparse path (column 5 also moves link 0).
+  Matrix spanning = dense;
+  spanning(3, 5) = 0.25;
+  for (const Matrix& map : {dense, spanning}) {
+    CAPTURE(map(3, 5));
+    Parametrisation p;
+    p.map = map.sparseView();
+    p.offset = Vector::LinSpaced(np, 0.5, 1.5);
+    QuadraticInPhi plugin(q, c);
+    const ComposedObjective composed(plugin, p);
+    const Vector x1 = Vector::LinSpaced(variables, -2.0, 3.0), x2 = 1.5 * x1 + Vector::Ones(variables);
+    // value at x1, then gradient and value at x2, then gradient at x1: each is its own point's.
+    CHECK(composed.value(x1) == doctest::Approx(expected_value(map, p.offset, x1)).epsilon(1e-13));
+    const Vector g2 = composed.gradient(x2);
+    CHECK((g2 - expected_gradient(map, p.offset, x2)).norm() <= 1e-12 * g2.norm());
+    CHECK(composed.value(x2) == doctest::Approx(expected_value(map, p.offset, x2)).epsilon(1e-13));
+    const Vector g1 = composed.gradient(x1);
+    CHECK((g1 - expected_gradient(map, p.offset, x1)).norm() <= 1e-12 * g1.norm());
+    CHECK((composed.lift(x2) - (map * x2 + p.offset)).norm() <= 1e-13 * x2.norm());
+    CHECK(std::abs(g1[2]) == 0.0);  // the empty column
+  }
+}

@@ -151,10 +151,29 @@ class ComposedObjective final : public Objective {
   void check(const char* call, const Eigen::Ref<const Matrix>& result, Index rows, Index cols, bool constraint_rows) const;
   void check(const char* call, const SparseRowMatrix& result, Index rows, Index cols) const;
   std::string entry_name(Index entry) const;  // "link 2 Ixx", "auxiliary 3"
+  // A run of consecutive model variables that move one link's 10 parameters only, its block of
+  // the map stored dense (10 x count): what every model's map is made of (a variable belongs to a
+  // link), and dense 10-row products vectorise where the sparse ones chase indices: a fifth of
+  // the time at 10^5 variables (docs/performance.md).
+  struct LinkColumns {
+    Index link = 0, first = 0;
+    Eigen::Matrix<double, kLinkParameters, Eigen::Dynamic> values;
+  };
+  // The map as such runs, or empty when a column moves two links' parameters or the runs would be
+  // mostly zeros (then the sparse map is used).
+  static std::vector<LinkColumns> link_columns(const SparseMatrix& map);
+  Vector map_times(const VectorRef& x) const;             // map x, x over the model's variables
+  void map_transpose_times(const VectorRef& g, Eigen::Ref<Vector> result) const;  // result = map^T g, g over phi
+  // map x + offset, kept for the last x: solvers ask for the value, then the gradient (and the
+  // constraints) at one point, and each product is a pass over the map. One ComposedObjective
+  // serves one solve at a time (optimize() makes one per run), so the cache needs no lock.
+  const Vector& parameters(const VectorRef& x) const;
   Objective& inner_;
   SparseMatrix map_;
   Vector offset_;
   std::string plugin_;
+  std::vector<LinkColumns> runs_;
+  mutable Vector cached_x_, cached_phi_;
 };
 
 }  // namespace cfw

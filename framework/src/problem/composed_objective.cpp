@@ -6,7 +6,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace cfw {
@@ -16,6 +18,71 @@ ComposedObjective::ComposedObjective(Objective& inner, const Parametrisation& p,
   if (offset_.size() != map_.rows() || map_.rows() % kLinkParameters != 0)
     throw Error(fmt::format("model map is {}x{} with offset {}: expected 10 rows per link", map_.rows(), map_.cols(),
                             offset_.size()));
+  map_.makeCompressed();
+  runs_ = link_columns(map_);
+}
+
+std::vector<ComposedObjective::LinkColumns> ComposedObjective::link_columns(const SparseMatrix& map) {
+  // The link of each column (-1: an empty column, which joins the run it falls in).
+  std::vector<Index> link(static_cast<std::size_t>(map.cols()), -1);
+  for (Index c = 0; c < map.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(map, c); it; ++it) {
+      Index& l = link[static_cast<std::size_t>(c)];
+      if (l >= 0 && l != it.row() / kLinkParameters) return {};  // the column moves two links
+      l = it.row() / kLinkParameters;
+    }
+  std::vector<LinkColumns> runs;
+  Index first = 0;
+  while (first < map.cols()) {
+    Index end = first, run_link = -1;
+    for (; end < map.cols(); ++end) {
+      const Index l = link[static_cast<std::size_t>(end)];
+      if (l < 0) continue;
+      if (run_link >= 0 && l != run_link) break;
+      run_link = l;
+    }
+    LinkColumns run{std::max<Index>(run_link, 0), first, {}};
+    run.values.setZero(kLinkParameters, end - first);
+    for (Index c = first; c < end; ++c)
+      for (SparseMatrix::InnerIterator it(map, c); it; ++it)
+        run.values(it.row() - kLinkParameters * run.link, c - first) = it.value();
+    runs.push_back(std::move(run));
+    first = end;
+  }
+  // Dense storage pays when most of its entries are non-zeros (every point and voxel column has
+  // all 10); a map of sparse columns keeps the sparse products.
+  if (2 * map.nonZeros() < kLinkParameters * map.cols()) return {};
+  return runs;
+}
+
+Vector ComposedObjective::map_times(const VectorRef& x) const {
+  if (runs_.empty() && map_.cols() > 0) return map_ * x;
+  Vector phi = Vector::Zero(map_.rows());
+  for (const LinkColumns& run : runs_)
+    phi.segment<kLinkParameters>(kLinkParameters * run.link).noalias() +=
+        run.values * x.segment(run.first, run.values.cols());
+  return phi;
+}
+
+const Vector& ComposedObjective::parameters(const VectorRef& x) const {
+  // Compared bitwise (cheaper than by value; -0.0 and 0.0 then count as two points).
+  const auto bytes = static_cast<std::size_t>(x.size()) * sizeof(double);
+  const bool same = cached_x_.size() == x.size() && (bytes == 0 || std::memcmp(cached_x_.data(), x.data(), bytes) == 0);
+  if (!same) {
+    cached_phi_ = map_times(x) + offset_;
+    cached_x_ = x;
+  }
+  return cached_phi_;
+}
+
+void ComposedObjective::map_transpose_times(const VectorRef& g, Eigen::Ref<Vector> result) const {
+  if (runs_.empty() && map_.cols() > 0) {
+    result.noalias() = map_.transpose() * g;
+    return;
+  }
+  for (const LinkColumns& run : runs_)
+    result.segment(run.first, run.values.cols()).noalias() =
+        run.values.transpose() * g.segment<kLinkParameters>(kLinkParameters * run.link);
 }
 
 std::string ComposedObjective::entry_name(Index entry) const {
@@ -63,21 +130,20 @@ void ComposedObjective::check(const char* call, const SparseRowMatrix& result, I
 Vector ComposedObjective::lift(const VectorRef& x) const {
   const Index nx = model_variable_count(), auxiliaries = x.size() - nx;
   Vector v(parameter_count() + auxiliaries);
-  v.head(parameter_count()).noalias() = map_ * x.head(nx);
-  v.head(parameter_count()) += offset_;
+  v.head(parameter_count()) = parameters(x.head(nx));
   v.tail(auxiliaries) = x.tail(auxiliaries);
   return v;
 }
 
 Vector ComposedObjective::auxiliary_start(const VectorRef& model_x) const {
-  return inner_.auxiliary_start(Vector(map_ * model_x + offset_));
+  return inner_.auxiliary_start(parameters(model_x));
 }
 
 Vector ComposedObjective::gradient(const VectorRef& x) const {
   const Vector g = lifted_gradient(lift(x));
   const Index nx = model_variable_count(), auxiliaries = x.size() - nx;
   Vector result(x.size());
-  result.head(nx).noalias() = map_.transpose() * g.head(parameter_count());
+  map_transpose_times(g.head(parameter_count()), result.head(nx));
   result.tail(auxiliaries) = g.tail(auxiliaries);
   return result;
 }
