@@ -166,7 +166,7 @@ TEST_CASE("direct: objectives other than rms, and unimplemented options, are ref
   const Regressor regressor(request.robot, request.trajectory);
   CHECK_THROWS_WITH_AS(test::composed(registry.create_objective("rms_direct", request.objective_options), regressor,
                                       registry.create_model("sevenpoint", {})->parametrise(request.robot)),
-                       doctest::Contains("objective rms_direct: force_weight has 2 values"), OptionError);
+                       doctest::Contains("objective rms_direct: option force_weight=1,2 is invalid: expected one value or one per joint (6), got 2"), OptionError);
   request.objective_options = {{"momnet", "full"}};
   CHECK_THROWS_AS(check_direct_evaluation(registry, request), OptionError);  // unknown option, as rms says
 

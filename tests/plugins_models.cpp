@@ -401,7 +401,7 @@ TEST_CASE("counterweight: added masses in [0, budget], the budget as linear cons
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "kg"}}),
                        doctest::Contains("model counterweight: option budget=kg is invalid"), OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "1,2,3,4"}})->parametrise(robot),
-                       doctest::Contains("model counterweight: option budget has 4 values, but the robot has 6 links"),
+                       "model counterweight: option budget=1,2,3,4 is invalid: expected one value or one per link (6), got 4",
                        OptionError);
   CHECK_THROWS_WITH_AS(make_model("counterweight", {{"mounts", example(kMounts)}, {"budget", "1"}, {"nonnegative", "true"}}),
                        doctest::Contains("model counterweight: unknown option 'nonnegative'"), OptionError);

@@ -479,6 +479,8 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
            {"sum", {}, "objective sum: option terms is required"},
            {"sum", {{"terms", "rms:x"}}, "objective sum: option terms=rms:x is invalid: weight 'x' of rms"},
            {"sum", {{"terms", "rms:-1"}}, "objective sum: option terms=rms:-1 is invalid"},
+           {"sum", {{"terms", "rms:2e6"}},
+            "objective sum: option terms=rms:2e6 is invalid: weight '2e6' of rms is not a number in [0, 1e+06]"},
            {"sum", {{"terms", "rms,rms:2"}}, "objective sum: option terms=rms,rms:2 is invalid: rms is listed twice"},
            {"sum", {{"terms", "rms,:2"}}, "objective sum: option terms=rms,:2 is invalid"},
            {"sum", {{"terms", "rms"}, {"term.max.floor", "1"}}, "objective sum: option term.max.floor=1 names no term; the terms are rms"},
@@ -492,11 +494,11 @@ TEST_CASE("objectives: bad options are refused with an OptionError naming the pl
   const Regressor regressor(robot, cycloidal(6, 2, 21));
   const Parametrisation p = sevenpoint(robot);
   for (const Bad& bad : std::vector<Bad>{
-           {"torque", {{"weight", "1,2"}}, "objective torque: weight has 2 values; give one, or one per joint (6)"},
-           {"harmonic", {{"force_weight", "1,2,3"}}, "objective harmonic: force_weight has 3 values; give one, or one per joint (6)"},
+           {"torque", {{"weight", "1,2"}}, "objective torque: option weight=1,2 is invalid: expected one value or one per joint (6), got 2"},
+           {"harmonic", {{"force_weight", "1,2,3"}}, "objective harmonic: option force_weight=1,2,3 is invalid: expected one value or one per joint (6), got 3"},
            {"harmonic", {{"harmonics", "1,2"}, {"harmonic_weight", "1,2,3"}},
-            "objective harmonic: harmonic_weight has 3 values; give one, or one per harmonic (2)"},
-           {"max", {{"moment_weight", "1,2"}}, "objective max: moment_weight has 2 values; give one, or one per joint (6)"},
+            "objective harmonic: option harmonic_weight=1,2,3 is invalid: expected one value or one per harmonic (2), got 3"},
+           {"max", {{"moment_weight", "1,2"}}, "objective max: option moment_weight=1,2 is invalid: expected one value or one per joint (6), got 2"},
        }) {
     INFO(bad.name);
     const auto objective = registry.create_objective(bad.name, bad.options);

@@ -100,7 +100,7 @@ TEST_CASE("rms: weight lists must fit the robot") {
   const Regressor regressor(robot, default_trajectory(6));
   const Parametrisation p = registry.create_model("sevenpoint", {})->parametrise(robot);
   CHECK_THROWS_WITH_AS(objective->prepare(ReactionModel(regressor)),
-                       "objective rms: force_weight has 2 values; give one, or one per joint (6)", OptionError);
+                       "objective rms: option force_weight=1,2 is invalid: expected one value or one per joint (6), got 2", OptionError);
   CHECK_THROWS_WITH_AS(registry.create_objective("rms", {{"moment_weight", "-1"}}),
                        "objective rms: option moment_weight=-1 is invalid: out of range: expected a value in [0, 1e+06]",
                        OptionError);

@@ -45,6 +45,18 @@ TEST_CASE("options: unknown keys and bad values are errors that help") {
                        OptionError);
 }
 
+TEST_CASE("options: a per-item list is one value for every item or one per item, refused otherwise") {
+  CHECK(Options::parse("objective x", kSpecs, {}).real_list("weights", 3, "joint") == std::vector<double>{0.5, 0.5, 0.5});
+  const Options three = Options::parse("objective x", kSpecs, {{"weights", "1,2,3"}});
+  CHECK(three.real_list("weights", 3, "joint") == std::vector<double>{1, 2, 3});
+  CHECK_THROWS_WITH_AS(three.real_list("weights", 6, "joint"),
+                       "objective x: option weights=1,2,3 is invalid: expected one value or one per joint (6), got 3",
+                       OptionError);
+  CHECK_THROWS_WITH_AS(three.real_list("weights", 2, "harmonic"),
+                       "objective x: option weights=1,2,3 is invalid: expected one value or one per harmonic (2), got 3",
+                       OptionError);
+}
+
 TEST_CASE("options: a plugin's own default that does not parse is the plugin's fault, not the user's") {
   std::vector<OptionSpec> specs = kSpecs;
   specs[0].default_value = "1e-8x";

@@ -1,6 +1,7 @@
 // Declared plugin options: one table per plugin drives validation, help text and docs.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <map>
 #include <string>
@@ -61,6 +62,9 @@ class Options {
   double real(const std::string& name) const;
   const std::string& text(const std::string& name) const;
   std::vector<double> real_list(const std::string& name) const;
+  // A real list of one value for every item or one per item (per-joint weights, per-link budgets),
+  // `count` values either way; otherwise OptionError naming the option, `item` ("joint") and count.
+  std::vector<double> real_list(const std::string& name, std::size_t count, const std::string& item) const;
   bool is_given(const std::string& name) const;  // set by the user, not defaulted
   const OptionAssignments& native() const { return native_; }  // keys without the prefix
   const std::string& owner() const { return owner_; }

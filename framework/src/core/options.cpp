@@ -194,6 +194,15 @@ std::vector<double> Options::real_list(const std::string& name) const {
   return values;
 }
 
+std::vector<double> Options::real_list(const std::string& name, std::size_t count, const std::string& item) const {
+  std::vector<double> values = real_list(name);
+  if (values.size() == 1) return std::vector<double>(count, values.front());
+  if (values.size() != count)
+    throw OptionError(fmt::format("{}: option {}={} is invalid: expected one value or one per {} ({}), got {}", owner_,
+                                  name, printable(raw(name)), item, count, values.size()));
+  return values;
+}
+
 bool Options::is_given(const std::string& name) const {
   raw(name);
   return given_.at(name);

@@ -17,11 +17,10 @@ using cfw::Vector;
 
 class CounterweightModel final : public cfw::Model {
  public:
-  explicit CounterweightModel(const cfw::Options& options) {
+  explicit CounterweightModel(const cfw::Options& options) : options_(options) {
     if (!options.is_given("budget"))
       throw cfw::OptionError("model counterweight: option budget is required: the added mass allowed per link, kg "
                              "(one value for every link, or one per link: --model-opt budget=2 or budget=0,3,2,0,0,0)");
-    budget_ = options.real_list("budget");
     if (options.text("mounts").empty())
       throw cfw::OptionError("model counterweight: option mounts is required: a YAML file of each link's mounting "
                              "positions (--model-opt mounts=FILE)");
@@ -50,10 +49,7 @@ class CounterweightModel final : public cfw::Model {
   cfw::Parametrisation parametrise(const cfw::Robot& robot) override {
     const Index n = robot.joint_count();
     file_.check_against(robot, "counterweight");
-    if (budget_.size() != 1 && static_cast<Index>(budget_.size()) != n)
-      throw cfw::OptionError(fmt::format("model counterweight: option budget has {} values, but the robot has {} links: "
-                                         "give one value for every link or one per link",
-                                         budget_.size(), n));
+    const std::vector<double> budget = options_.real_list("budget", static_cast<std::size_t>(n), "link");
     first_.assign(n + 1, 0);
     for (Index i = 0; i < n; ++i) first_[i + 1] = first_[i] + static_cast<Index>(file_.links[i].points.size());
     const Index nx = first_[n];
@@ -67,10 +63,9 @@ class CounterweightModel final : public cfw::Model {
     std::vector<Index> constrained;
     for (Index i = 0; i < n; ++i) {
       const Index k = first_[i + 1] - first_[i];
-      const double budget = budget_[budget_.size() == 1 ? 0 : i];
-      map.block(i * cfw::kLinkParameters, first_[i], cfw::kLinkParameters, k) =
+            map.block(i * cfw::kLinkParameters, first_[i], cfw::kLinkParameters, k) =
           cfw::point_set::parameter_matrix(file_.links[i].points);
-      p.upper.segment(first_[i], k).setConstant(budget);
+      p.upper.segment(first_[i], k).setConstant(budget[static_cast<std::size_t>(i)]);
       for (Index j = 0; j < k; ++j) p.variable_names.push_back(fmt::format("{}.w{}", robot.links[i].name, j + 1));
       if (k > 0) constrained.push_back(i);
     }
@@ -82,7 +77,7 @@ class CounterweightModel final : public cfw::Model {
     for (Index r = 0; r < rows; ++r) {
       const Index i = constrained[r];
       p.linear.matrix.block(r, first_[i], 1, first_[i + 1] - first_[i]).setOnes();
-      p.linear.upper[r] = budget_[budget_.size() == 1 ? 0 : i];
+      p.linear.upper[r] = budget[static_cast<std::size_t>(i)];
       p.linear.names.push_back(fmt::format("{} added mass budget", robot.links[i].name));
     }
     p.map = map.sparseView();
@@ -100,7 +95,7 @@ class CounterweightModel final : public cfw::Model {
   }
 
  private:
-  std::vector<double> budget_;
+  cfw::Options options_;
   cfw::point_set::PointsFile file_;
   std::vector<Index> first_;
 };

@@ -1,66 +1,35 @@
-// What the objective plugins share: option weights (one value, or one per joint / harmonic), and
-// a weighted sum of RMS terms sqrt(y^T G_k y), y = [x; 1], each G_k a mean-square Gram matrix over
+// A weighted sum of RMS terms sqrt(y^T G_k y), y = [x; 1], each G_k a mean-square Gram matrix over
 // the duty cycle accumulated once, so an evaluation costs O(variables^2) whatever the number of
-// samples. Header-only: each plugin is its own shared object.
+// samples (rms, torque). Header-only: each plugin is its own shared object.
 #pragma once
 
-#include <cfw/error.hpp>
+#include "reaction_terms.hpp"
+
 #include <cfw/objective.hpp>
-#include <cfw/options.hpp>
 
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <vector>
 
 namespace cfw::objectives {
-
-// The range of every weight option (checked by Options::parse): relative weights need no more,
-// and a larger one can make the weighted sum overflow to inf.
-inline const OptionRange kWeightRange = at_least(0, 1e6);
-
-// A per-joint weight option (force_weight, moment_weight), `what` naming the quantity it weighs.
-inline OptionSpec weight_option(const char* name, const std::string& what) {
-  return {name, OptionType::real_list, "0.5", "weight of each joint's " + what + ": one value or one per joint", {},
-          kWeightRange};
-}
-
-// The `moment` option of an objective that measures moments, with its help text, and its value.
-inline OptionSpec moment_option(const std::string& help) {
-  return {"moment", OptionType::choice, "full", help, {"full", "constraint"}, {}};
-}
-inline MomentMode moment_mode(const Options& options) {
-  return options.text("moment") == "constraint" ? MomentMode::constraint : MomentMode::full;
-}
-
-// rms's options, which rms_direct shares (both evaluations of one request read the same values).
-inline std::vector<OptionSpec> rms_options() {
-  return {weight_option("force_weight", "RMS force"), weight_option("moment_weight", "RMS moment"),
-          moment_option("full: |n| with the drive torque (the paper); constraint: the part the bearings carry")};
-}
-
-// One value for every item, or one per item (`what`: "joint", "harmonic").
-inline Vector spread_weights(const std::vector<double>& values, const std::string& owner, const char* name, Index count,
-                             const char* what = "joint") {
-  if (static_cast<Index>(values.size()) != 1 && static_cast<Index>(values.size()) != count)
-    throw OptionError(
-        fmt::format("{}: {} has {} values; give one, or one per {} ({})", owner, name, values.size(), what, count));
-  return values.size() == 1 ? Vector::Constant(count, values[0]) : Vector(Eigen::Map<const Vector>(values.data(), count));
-}
 
 // z = sum_k w_k sqrt(y^T G_k y) over the model variables, with exact gradient and Hessian, and
 // itself as its certificate form (sqrt(y^T G y) = |R y|, R = Lambda^(1/2) V^T from G = V Lambda V^T).
 class RmsTerms {
  public:
-  void set(const std::vector<Matrix>& grams, const std::vector<double>& weights, Index variables) {
-    variables_ = variables;
+  void set(const ReactionModel& reactions, const std::vector<ReactionTerm>& terms) {
+    variables_ = reactions.variable_count();
     const Index size = variables_ + 1;
+    std::vector<Matrix> grams;
+    weights_.resize(static_cast<Index>(terms.size()));
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      grams.push_back(reactions.mean_square_gram(terms[k].joint, terms[k].rows));
+      weights_[static_cast<Index>(k)] = terms[k].weight;
+    }
     stacked_.resize(static_cast<Index>(grams.size()) * size, size);
     for (std::size_t k = 0; k < grams.size(); ++k) stacked_.middleRows(static_cast<Index>(k) * size, size) = grams[k];
-    weights_ = Eigen::Map<const Vector>(weights.data(), static_cast<Index>(weights.size()));
     // A joint's reactions do not depend on the links before it: over phi its Gram's leading rows
     // and columns are exactly zero, and products() skips them (2.4x fewer flops on a 6-link arm).
     begins_.clear();

@@ -15,7 +15,7 @@
 //   |B_j y|^2 / t_j - t_j <= 0,  t_j >= floor > 0,
 // convex (the perspective of |.|^2) and C-infinity for t_j > 0, so every KKT point is a global
 // optimum (see max.cpp); an amplitude below the floor is reported as the floor.
-#include "../common/rms_terms.hpp"
+#include "../common/reaction_terms.hpp"
 
 #include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
@@ -37,9 +37,7 @@ const char* const kOwner = "objective harmonic";
 class HarmonicObjective final : public cfw::Objective {
  public:
   explicit HarmonicObjective(const cfw::Options& options)
-      : force_weights_(options.real_list("force_weight")),
-        moment_weights_(options.real_list("moment_weight")),
-        harmonic_weights_(options.real_list("harmonic_weight")),
+      : options_(options),
         mode_(cfw::objectives::moment_mode(options)),
         epigraph_(options.text("form") == "epigraph"),
         floor_(options.real("floor")) {
@@ -86,13 +84,10 @@ class HarmonicObjective final : public cfw::Objective {
   }
 
   void prepare(const cfw::ReactionModel& reactions) override {
-    const Index n = reactions.joint_count();
     const Index size = reactions.variable_count() + 1;
     variables_ = size - 1;
-    const Vector force = cfw::objectives::spread_weights(force_weights_, kOwner, "force_weight", n, "joint");
-    const Vector moment = cfw::objectives::spread_weights(moment_weights_, kOwner, "moment_weight", n, "joint");
     const Index K = static_cast<Index>(harmonics_.size());
-    const Vector per_harmonic = cfw::objectives::spread_weights(harmonic_weights_, kOwner, "harmonic_weight", K, "harmonic");
+    const std::vector<double> per_harmonic = options_.real_list("harmonic_weight", harmonics_.size(), "harmonic");
 
     // Tasks: [first, count, share]; one task of all samples without a task set.
     const cfw::Trajectory& trajectory = reactions.trajectory();
@@ -135,27 +130,22 @@ class HarmonicObjective final : public cfw::Objective {
 
     std::vector<Matrix> blocks;
     std::vector<double> weights;
-    for (Index i = 0; i < n; ++i) {
-      const cfw::JointType type = reactions.joint_type(i);
-      for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}}) {
-        if (weight == 0) continue;
-        const std::vector<Index> rows = cfw::wrench_rows(type, quantity, mode_);
-        const Index r = static_cast<Index>(rows.size());
-        const Matrix affine = reactions.affine_rows(i, rows);  // row c*N + t: rows[c] at sample t
-        const Index N = reactions.sample_count();
-        for (std::size_t s = 0; s < spans.size(); ++s)
-          for (Index k = 0; k < K; ++k) {
-            if (per_harmonic[k] == 0) continue;
-            Matrix block(2 * r, size);
-            for (Index c = 0; c < r; ++c) {
-              const auto samples = affine.middleRows(c * N + spans[s].first, spans[s].count);
-              block.row(c) = kernels[s][k].first.transpose() * samples;
-              block.row(r + c) = kernels[s][k].second.transpose() * samples;
-            }
-            blocks.push_back(std::move(block));
-            weights.push_back(weight * per_harmonic[k] * spans[s].share);
+    const Index N = reactions.sample_count();
+    for (const cfw::objectives::ReactionTerm& term : cfw::objectives::reaction_terms(reactions, options_)) {
+      const Index r = static_cast<Index>(term.rows.size());
+      const Matrix affine = reactions.affine_rows(term.joint, term.rows);  // row c*N + t: rows[c] at sample t
+      for (std::size_t s = 0; s < spans.size(); ++s)
+        for (Index k = 0; k < K; ++k) {
+          if (per_harmonic[static_cast<std::size_t>(k)] == 0) continue;
+          Matrix block(2 * r, size);
+          for (Index c = 0; c < r; ++c) {
+            const auto samples = affine.middleRows(c * N + spans[s].first, spans[s].count);
+            block.row(c) = kernels[s][k].first.transpose() * samples;
+            block.row(r + c) = kernels[s][k].second.transpose() * samples;
           }
-      }
+          blocks.push_back(std::move(block));
+          weights.push_back(term.weight * per_harmonic[static_cast<std::size_t>(k)] * spans[s].share);
+        }
     }
     Index total = 0;
     for (const Matrix& b : blocks) total += b.rows();
@@ -305,7 +295,7 @@ class HarmonicObjective final : public cfw::Objective {
   Eigen::VectorBlock<Vector> term(Vector& u, Index j) const { return u.segment(offsets_[j], offsets_[j + 1] - offsets_[j]); }
   Eigen::VectorBlock<const Vector> term(const Vector& u, Index j) const { return u.segment(offsets_[j], offsets_[j + 1] - offsets_[j]); }
 
-  std::vector<double> force_weights_, moment_weights_, harmonic_weights_;
+  cfw::Options options_;
   std::vector<long> harmonics_;
   cfw::MomentMode mode_;
   bool epigraph_;

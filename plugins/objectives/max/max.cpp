@@ -36,12 +36,9 @@
 // added with its neighbours. When none is violated the point is feasible for every sample, so the
 // working set's optimum is the full problem's (up to that 1e-9). Without screening every sample's
 // row is given.
-#include "../common/rms_terms.hpp"
+#include "../common/reaction_terms.hpp"
 
-#include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
-
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -53,13 +50,10 @@ using cfw::Index;
 using cfw::Matrix;
 using cfw::Vector;
 
-const char* const kOwner = "objective max";
-
 class MaxObjective final : public cfw::Objective {
  public:
   explicit MaxObjective(const cfw::Options& options)
-      : force_weights_(options.real_list("force_weight")),
-        moment_weights_(options.real_list("moment_weight")),
+      : options_(options),
         mode_(cfw::objectives::moment_mode(options)),
         floor_(options.real("floor")),
         screen_(options.boolean("screen")) {}
@@ -87,26 +81,18 @@ class MaxObjective final : public cfw::Objective {
   }
 
   void prepare(const cfw::ReactionModel& reactions) override {
-    const Index n = reactions.joint_count();
     variables_ = reactions.variable_count();
     samples_ = reactions.sample_count();
-    const Vector force = cfw::objectives::spread_weights(force_weights_, kOwner, "force_weight", n);
-    const Vector moment = cfw::objectives::spread_weights(moment_weights_, kOwner, "moment_weight", n);
+    const std::vector<cfw::objectives::ReactionTerm> reaction_terms = cfw::objectives::reaction_terms(reactions, options_);
     terms_.clear();
-    std::vector<double> weights;
-    for (Index i = 0; i < n; ++i) {
-      const cfw::JointType type = reactions.joint_type(i);
-      for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}}) {
-        if (weight == 0) continue;
-        const std::vector<Index> rows = cfw::wrench_rows(type, quantity, mode_);
-        Term term{static_cast<Index>(rows.size()), reactions.affine_rows(i, rows), {}, {}, {}};
-        for (Index c = 0; c < variables_; ++c)
-          if (term.affine.col(c).cwiseAbs().maxCoeff() > 0) term.columns.push_back(c);
-        terms_.push_back(std::move(term));
-        weights.push_back(weight);
-      }
+    weights_.resize(static_cast<Index>(reaction_terms.size()));
+    for (const cfw::objectives::ReactionTerm& reaction : reaction_terms) {
+      Term term{static_cast<Index>(reaction.rows.size()), reactions.affine_rows(reaction.joint, reaction.rows), {}, {}, {}};
+      for (Index c = 0; c < variables_; ++c)
+        if (term.affine.col(c).cwiseAbs().maxCoeff() > 0) term.columns.push_back(c);
+      weights_[static_cast<Index>(terms_.size())] = reaction.weight;
+      terms_.push_back(std::move(term));
     }
-    weights_ = Eigen::Map<const Vector>(weights.data(), static_cast<Index>(weights.size()));
     screened_ = false;
     update_offsets();
   }
@@ -326,7 +312,7 @@ class MaxObjective final : public cfw::Objective {
     return block;
   }
 
-  std::vector<double> force_weights_, moment_weights_;
+  cfw::Options options_;
   cfw::MomentMode mode_;
   double floor_;
   bool screen_;

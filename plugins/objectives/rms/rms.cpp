@@ -3,23 +3,16 @@
 // whatever the number of samples.
 #include "../common/rms_terms.hpp"
 
-#include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
-
-#include <fmt/format.h>
 
 namespace {
 
-using cfw::Index;
 using cfw::Matrix;
 using cfw::Vector;
 
 class RmsObjective final : public cfw::Objective {
  public:
-  explicit RmsObjective(const cfw::Options& options)
-      : force_weights_(options.real_list("force_weight")),
-        moment_weights_(options.real_list("moment_weight")),
-        mode_(cfw::objectives::moment_mode(options)) {}
+  explicit RmsObjective(const cfw::Options& options) : options_(options), mode_(cfw::objectives::moment_mode(options)) {}
 
   static cfw::PluginInfo info() {
     return {cfw::PluginKind::objective,
@@ -31,20 +24,7 @@ class RmsObjective final : public cfw::Objective {
   }
 
   void prepare(const cfw::ReactionModel& reactions) override {
-    const Index n = reactions.joint_count();
-    const Vector force = per_joint(force_weights_, "force_weight", n);
-    const Vector moment = per_joint(moment_weights_, "moment_weight", n);
-    std::vector<Matrix> grams;
-    std::vector<double> weights;
-    for (Index i = 0; i < n; ++i) {
-      const cfw::JointType type = reactions.joint_type(i);
-      for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}}) {
-        if (weight == 0) continue;
-        grams.push_back(reactions.mean_square_gram(i, cfw::wrench_rows(type, quantity, mode_)));
-        weights.push_back(weight);
-      }
-    }
-    terms_.set(grams, weights, reactions.variable_count());
+    terms_.set(reactions, cfw::objectives::reaction_terms(reactions, options_));
   }
 
   // The objective is exactly a weighted sum of norms of affine maps of x.
@@ -57,11 +37,7 @@ class RmsObjective final : public cfw::Objective {
   std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
  private:
-  Vector per_joint(const std::vector<double>& values, const char* name, Index joints) const {
-    return cfw::objectives::spread_weights(values, "objective rms", name, joints);
-  }
-
-  std::vector<double> force_weights_, moment_weights_;
+  cfw::Options options_;
   cfw::MomentMode mode_;
   cfw::objectives::RmsTerms terms_;
 };

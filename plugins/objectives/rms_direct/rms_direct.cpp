@@ -5,13 +5,10 @@
 // reaction_wrenches shares only the joint transforms with the regressor, so this doubles as a
 // cross-check of rms's Gram matrices; `cfw bench` measures what the regressor saves
 // (docs/performance.md). No certificate: it has no convex form of its own.
-#include "../common/rms_terms.hpp"
+#include "../common/reaction_terms.hpp"
 
 #include <cfw/dynamics.hpp>
-#include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
-
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,14 +19,10 @@ namespace {
 using cfw::Index;
 using cfw::Vector;
 
-const char* const kOwner = "objective rms_direct";
-
 class RmsDirectObjective final : public cfw::Objective {
  public:
   explicit RmsDirectObjective(const cfw::Options& options)
-      : force_weights_(options.real_list("force_weight")),
-        moment_weights_(options.real_list("moment_weight")),
-        mode_(cfw::objectives::moment_mode(options)) {}
+      : options_(options), mode_(cfw::objectives::moment_mode(options)) {}
 
   // rms's options, as rms declares them: both evaluations of one request read the same values.
   static cfw::PluginInfo info() {
@@ -50,15 +43,7 @@ class RmsDirectObjective final : public cfw::Objective {
     qd_ = trajectory.qd.transpose();
     qdd_ = trajectory.qdd.transpose();
     sample_weights_ = trajectory.sample_weights();
-    const Index n = reactions.joint_count();
-    const Vector force = cfw::objectives::spread_weights(force_weights_, kOwner, "force_weight", n);
-    const Vector moment = cfw::objectives::spread_weights(moment_weights_, kOwner, "moment_weight", n);
-    terms_.clear();
-    for (Index i = 0; i < n; ++i) {
-      const cfw::JointType type = reactions.joint_type(i);
-      for (const auto& [quantity, weight] : {std::pair{cfw::Quantity::force, force[i]}, {cfw::Quantity::moment, moment[i]}})
-        if (weight != 0) terms_.push_back({i, cfw::wrench_rows(type, quantity, mode_), weight});
-    }
+    terms_ = cfw::objectives::reaction_terms(reactions, options_);
   }
 
   double value(const cfw::VectorRef& phi) const override {
@@ -100,17 +85,12 @@ class RmsDirectObjective final : public cfw::Objective {
   std::optional<cfw::MomentMode> moment_mode() const override { return mode_; }
 
  private:
-  struct Term {
-    Index joint;
-    std::vector<Index> rows;
-    double weight;
-  };
-  std::vector<double> force_weights_, moment_weights_;
+  cfw::Options options_;
   cfw::MomentMode mode_;
   cfw::Robot robot_;
   cfw::Matrix q_, qd_, qdd_;
   Vector sample_weights_;
-  std::vector<Term> terms_;
+  std::vector<cfw::objectives::ReactionTerm> terms_;
 };
 
 }  // namespace

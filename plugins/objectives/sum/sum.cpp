@@ -5,6 +5,8 @@
 // the terms' in order (term k's at an offset), its constraints likewise, and value, gradient,
 // Hessian, constraint Jacobian and constraint Hessian are assembled from the terms'. A sum of
 // convex objectives with non-negative weights is convex.
+#include "../common/reaction_terms.hpp"
+
 #include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
 
@@ -49,8 +51,9 @@ std::vector<TermSpec> parse_terms(const std::string& text) {
       const std::string weight = entry.substr(colon + 1);
       const char* end = weight.data() + weight.size();
       const auto [stop, error] = std::from_chars(weight.data(), end, term.weight);
-      if (weight.empty() || error != std::errc() || stop != end || !std::isfinite(term.weight) || term.weight < 0)
-        throw invalid(fmt::format("weight '{}' of {} is not a finite number >= 0", weight, term.name));
+      const cfw::OptionRange& range = cfw::objectives::kWeightRange;  // as every weight option's
+      if (weight.empty() || error != std::errc() || stop != end || !(term.weight >= range.min && term.weight <= range.max))
+        throw invalid(fmt::format("weight '{}' of {} is not a number in {}", weight, term.name, cfw::to_string(range)));
     }
     for (const TermSpec& seen : terms)
       if (seen.name == term.name) throw invalid(fmt::format("{} is listed twice", term.name));
@@ -88,7 +91,7 @@ class SumObjective final : public cfw::Objective {
             "weighted sum of other objectives by name (their auxiliary variables and constraints combined); "
             "term.<objective>.<option>=value passes an option to a term",
             {{"terms", OptionType::text, "",
-              "the terms, name:weight separated by commas (weight >= 0, default 1), e.g. rms:1,torque:0.01; "
+              "the terms, name:weight separated by commas (weight in [0, 1e+06], default 1), e.g. rms:1,torque:0.01; "
               "options of a term are given as term.<objective>.<option>=value, e.g. term.rms.moment=constraint",
               {}}},
             "term"};

@@ -5,7 +5,6 @@
 // evaluation costs O(variables^2) whatever the number of samples. Exact gradient and Hessian.
 #include "../common/rms_terms.hpp"
 
-#include <cfw/error.hpp>
 #include <cfw/plugin.hpp>
 
 namespace {
@@ -14,12 +13,9 @@ using cfw::Index;
 using cfw::Matrix;
 using cfw::Vector;
 
-const char* const kOwner = "objective torque";
-
 class TorqueObjective final : public cfw::Objective {
  public:
-  explicit TorqueObjective(const cfw::Options& options)
-      : weights_given_(options.real_list("weight")) {}
+  explicit TorqueObjective(const cfw::Options& options) : options_(options) {}
 
   static cfw::PluginInfo info() {
     using cfw::OptionType;
@@ -34,16 +30,14 @@ class TorqueObjective final : public cfw::Objective {
 
   void prepare(const cfw::ReactionModel& reactions) override {
     const Index n = reactions.joint_count();
-    const Vector given = cfw::objectives::spread_weights(weights_given_, kOwner, "weight", n);
-    std::vector<Matrix> grams;
-    std::vector<double> weights;
+    const std::vector<double> weights = options_.real_list("weight", static_cast<std::size_t>(n), "joint");
+    std::vector<cfw::objectives::ReactionTerm> terms;
     for (Index i = 0; i < n; ++i) {
-      if (given[i] == 0) continue;
-      const Index row = reactions.joint_type(i) == cfw::JointType::revolute ? cfw::moment_z : cfw::force_z;
-      grams.push_back(reactions.mean_square_gram(i, {row}));
-      weights.push_back(given[i]);
+      const double weight = weights[static_cast<std::size_t>(i)];
+      const Index drive = reactions.joint_type(i) == cfw::JointType::revolute ? cfw::moment_z : cfw::force_z;
+      if (weight != 0) terms.push_back({i, {drive}, weight});
     }
-    terms_.set(grams, weights, reactions.variable_count());
+    terms_.set(reactions, terms);
   }
 
   // The objective is exactly a weighted sum of norms of affine maps of x.
@@ -55,7 +49,7 @@ class TorqueObjective final : public cfw::Objective {
   Matrix hessian(const cfw::VectorRef& x) const override { return terms_.hessian(x); }
 
  private:
-  std::vector<double> weights_given_;
+  cfw::Options options_;
   cfw::objectives::RmsTerms terms_;  // one term per joint with a non-zero weight
 };
 
