@@ -51,7 +51,7 @@ set(cfw_loading_fixtures fixture_loading_exit fixture_loading_segv fixture_loadi
   fixture_spoof fixture_untrusted)
 
 foreach(suite unit_options unit_robot unit_urdf unit_geometry unit_trajectory unit_dynamics plugins_sevenpoint plugins_rms
-    unit_plugin_loading unit_optimization unit_certificate cli_commands cli_plot cli_bad_inputs)
+    unit_plugin_loading unit_optimization unit_certificate cli_commands cli_plot cli_bad_inputs unit_reduction)
   add_executable(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE cfw_test_main)
   add_test(NAME ${suite} COMMAND ${suite})
