@@ -353,3 +353,36 @@ TEST_CASE("optimization steps: solve_once measures what the kernel reports; judg
   CHECK(at_start.status == SolverStatus::stalled);
   CHECK(at_start.message.find("is not below the start's") != std::string::npos);
 }
+
+TEST_CASE("optimization: ipopt's working set solves over all the variables when a restricted round fails") {
+  // A warm start (Problem's model_start) with link 1's seven masses at 0, their lower bound: the
+  // working set holds them there, so the first round cannot meet link 1's total-mass row (>= its
+  // original mass) and fails; the solve must then start again over all the variables.
+  const PluginRegistry registry;
+  const Robot robot = default_robot();
+  const Trajectory trajectory = cycloidal_trajectory(std::vector<CycloidalJoint>(6, {0, 3.14159, 10}), 101);
+  const Regressor regressor(robot, trajectory);
+  const Parametrisation p = registry.create_model("sevenpoint", {{"nonnegative", "true"}})->parametrise(robot);
+  const auto objective = test::composed(registry.create_objective("rms", {}), regressor, p);
+  Vector start = p.start.cwiseMax(p.lower);
+  start.head(7).setZero();
+  REQUIRE(p.linear.matrix.row(0).head(7).sum() == 7);  // the row is link 1's total mass ...
+  REQUIRE(p.linear.lower[0] > 0);                      // ... and 0 is below its limit
+  const Problem problem(p, *objective, "objective rms", start);
+  const auto solve = [&](const std::string& working_set) {
+    const auto solver = registry.create_solver("ipopt", {{"formulation", "lifted"}, {"working_set", working_set}});
+    SolverSummary summary = solve_once(*solver, "solver ipopt", problem, SolveLimits{});
+    summary.initial_objective = problem.objective(problem.start());
+    Certificate certificate;
+    judge(summary, certificate, problem, *objective, "objective rms");
+    INFO("working_set=" << working_set << ": " << summary.brief() << "; " << certificate.describe());
+    CHECK(summary.status == SolverStatus::converged);
+    CHECK(certificate.certified());
+    CHECK(summary.constraint_violation < 1e-7);
+    return summary;
+  };
+  const SolverSummary rounds = solve("on"), full = solve("off");
+  CHECK(rounds.message.find("Working set: round 1 ended ") != std::string::npos);
+  CHECK(rounds.message.find("; solved over all the variables instead.") != std::string::npos);
+  CHECK(rounds.objective == doctest::Approx(full.objective).epsilon(1e-8));
+}
