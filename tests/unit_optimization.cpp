@@ -412,6 +412,7 @@ TEST_CASE("composed objective: dense link runs, the sparse map and the explicit 
     CHECK((composed.lift(x2) - (map * x2 + p.offset)).norm() <= 1e-13 * x2.norm());
     CHECK(std::abs(g1[2]) == 0.0);  // the empty column
   }
+}
 
 TEST_CASE("optimization: ipopt's working set solves over all the variables when a restricted round fails") {
   // A warm start (Problem's model_start) with link 1's seven masses at 0, their lower bound: the
