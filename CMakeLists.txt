@@ -72,12 +72,14 @@ option(CFW_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OF
 if(CFW_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  set(CFW_PLUGIN_ALLOW_UNDEFINED ON)  # cmake/CfwPlugin.cmake: sanitizer runtimes may resolve only at load
 endif()
 if(CFW_SANITIZE)
   # Any UB report aborts (no recovery), so a test that triggers one fails; scripts/sanitize.sh.
   set(cfw_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${cfw_sanitize_flags})
   add_link_options(${cfw_sanitize_flags})
+  set(CFW_PLUGIN_ALLOW_UNDEFINED ON)  # cmake/CfwPlugin.cmake: sanitizer runtimes may resolve only at load
 endif()
 
 add_subdirectory(framework)

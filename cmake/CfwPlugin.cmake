@@ -1,6 +1,6 @@
 # cfw_add_plugin(<name> KIND model|objective|solver SOURCES <files>... [LIBRARIES <targets>...])
 # Builds a hidden-visibility MODULE library named cfw_<kind>_<name>.so linked to cfw::framework
-# (only the descriptor that CFW_EXPORT_* defines is exported), placed and installed where cfw
+# and fmt::fmt (only the descriptor that CFW_EXPORT_* defines is exported), placed and installed where cfw
 # looks for plugins. The one definition: the in-tree plugins (plugins/CMakeLists.txt) and
 # third-party plugins (find_package(cfw) installs this file beside cfwConfig.cmake) use it alike.
 #   CFW_PLUGIN_OUTPUT_DIR   build directory of the .so (default <build>/<libdir>/cfw/plugins, so
@@ -8,6 +8,8 @@
 #   CFW_PLUGIN_INSTALL_DIR  install directory (default <libdir>/cfw/plugins under the installing
 #                           project's CMAKE_INSTALL_PREFIX; cfw searches it when that prefix is
 #                           cfw's own, otherwise point cfw at it with CFW_PLUGIN_PATH or --plugin-path)
+#   CFW_PLUGIN_ALLOW_UNDEFINED  ON: link without -z defs (clang's sanitizer runtimes, linked into
+#                           executables only, leave their symbols undefined in a plugin)
 include(GNUInstallDirs)
 
 function(cfw_add_plugin name)
@@ -24,8 +26,8 @@ function(cfw_add_plugin name)
   if(NOT PLUGIN_SOURCES)
     message(FATAL_ERROR "cfw_add_plugin(${name}): SOURCES is required")
   endif()
-  if(NOT TARGET cfw::framework)
-    message(FATAL_ERROR "cfw_add_plugin(${name}): no target cfw::framework; call find_package(cfw) first")
+  if(NOT TARGET cfw::framework OR NOT TARGET fmt::fmt)
+    message(FATAL_ERROR "cfw_add_plugin(${name}): no target cfw::framework or fmt::fmt; call find_package(cfw) first")
   endif()
   set(output_dir ${CFW_PLUGIN_OUTPUT_DIR})
   if(NOT output_dir)
@@ -44,7 +46,13 @@ function(cfw_add_plugin name)
 
   set(target cfw_${PLUGIN_KIND}_${name})
   add_library(${target} MODULE ${PLUGIN_SOURCES})
-  target_link_libraries(${target} PRIVATE cfw::framework ${PLUGIN_LIBRARIES})
+  # fmt is libcfw's private dependency: a plugin that formats links it itself.
+  target_link_libraries(${target} PRIVATE cfw::framework fmt::fmt ${PLUGIN_LIBRARIES})
+  # Every symbol a plugin uses comes from a library it links (-z defs), never from one that libcfw
+  # happens to load.
+  if(NOT CFW_PLUGIN_ALLOW_UNDEFINED)
+    target_link_options(${target} PRIVATE LINKER:-z,defs)
+  endif()
   set_target_properties(${target} PROPERTIES
     PREFIX ""
     SUFFIX ".so"

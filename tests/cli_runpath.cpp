@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -23,6 +24,30 @@ std::set<std::string> needed_libraries(const std::string& elf) {
 }
 
 std::string in_quotes(const fs::path& path) { return "'" + path.string() + "'"; }
+
+// The dynamic symbols `elf` defines, or (undefined) those it needs and must find (nm -D: 'U', not
+// the weak 'w'), without their version (name@VERSION, name@@VERSION).
+std::set<std::string> dynamic_symbols(const fs::path& elf, bool undefined) {
+  const cfw::test::CommandResult r = cfw::test::run_shell(
+      "nm -D " + std::string(undefined ? "--undefined-only " : "--defined-only ") + in_quotes(elf) +
+      (undefined ? " | awk '$1 == \"U\" { print $2 }'" : " | awk 'NF == 3 { print $3 }'") + " | sed 's/@.*//'");
+  REQUIRE(r.exit_code == 0);
+  std::set<std::string> names;
+  std::istringstream lines(r.output);
+  for (std::string name; std::getline(lines, name);) names.insert(name);
+  return names;
+}
+
+// Where the loader finds each library `elf` needs, by name (ldd).
+std::map<std::string, fs::path> resolved_libraries(const fs::path& elf) {
+  const cfw::test::CommandResult r =
+      cfw::test::run_shell("ldd " + in_quotes(elf) + " | awk '$2 == \"=>\" && $3 ~ /^\\// { print $1, $3 }'");
+  REQUIRE(r.exit_code == 0);
+  std::map<std::string, fs::path> paths;
+  std::istringstream lines(r.output);
+  for (std::string name, path; lines >> name >> path;) paths[name] = path;
+  return paths;
+}
 }  // namespace
 
 TEST_CASE("runpath: a library in the current directory named like one cfw needs does not run inside cfw") {
@@ -38,6 +63,32 @@ TEST_CASE("runpath: a library in the current directory named like one cfw needs 
   CHECK(r.exit_code == 0);
   CHECK(r.output == "cfw 0.1.0\n");
   fs::remove_all(dir);
+}
+
+// A plugin that uses a library only libcfw links (fmt, once) loads because libcfw brought it in:
+// its real ABI then includes libcfw's private dependencies. cfw_add_plugin links with -z defs.
+TEST_CASE("plugins: every symbol a plugin needs is defined by a library it names as NEEDED") {
+  std::map<fs::path, std::set<std::string>> defined;  // per library, read once
+  int plugins = 0;
+  for (const auto& file : fs::directory_iterator(fs::path(CFW_BUILD_DIR) / "lib" / "cfw" / "plugins")) {
+    if (file.path().extension() != ".so") continue;
+    CAPTURE(file.path());
+    ++plugins;
+    const std::map<std::string, fs::path> resolved = resolved_libraries(file.path());
+    std::set<std::string> provided;
+    for (const std::string& name : needed_libraries(file.path().string())) {
+      CAPTURE(name);
+      REQUIRE(resolved.count(name) == 1);
+      const fs::path& library = resolved.at(name);
+      if (!defined.count(library)) defined[library] = dynamic_symbols(library, false);
+      provided.insert(defined[library].begin(), defined[library].end());
+    }
+    std::string missing;
+    for (const std::string& symbol : dynamic_symbols(file.path(), true))
+      if (!provided.count(symbol)) missing += " " + symbol;
+    CHECK_MESSAGE(missing.empty(), "needs, from no library it links:", missing);
+  }
+  CHECK(plugins >= 14);  // the in-tree plugins (plugins/CMakeLists.txt)
 }
 
 TEST_CASE("runpath: check_runpath.sh passes on the build tree and names a file with an empty or relative entry") {
