@@ -1,5 +1,5 @@
 add_executable(cfw_bench cfw_bench.cpp)
-target_link_libraries(cfw_bench PRIVATE cfw::framework fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(cfw_bench PRIVATE cfw::internal fmt::fmt nlohmann_json::nlohmann_json)  # the private Regressor
 target_compile_definitions(cfw_bench PRIVATE CFW_CLI="$<TARGET_FILE:cfw_cli>" CFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cfw_bench cfw_cli cfw_model_sevenpoint cfw_model_cloud cfw_objective_rms cfw_solver_ipopt cfw_solver_nlopt)
 # Orocos KDL, for the reaction pass against ChainIdSolver_RNE: a bench and test dependency only

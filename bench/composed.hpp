@@ -3,6 +3,8 @@
 // with the bench so that the bench program needs nothing from tests/.
 #pragma once
 
+#include "regressor.hpp"  // the kernel's private Regressor (cfw::internal)
+
 #include <cfw/model.hpp>
 #include <cfw/objective.hpp>
 #include <cfw/reactions.hpp>

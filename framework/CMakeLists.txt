@@ -54,16 +54,16 @@ cfw_layer(motion
   SOURCES src/motion/trajectory.cpp src/motion/spline.cpp src/motion/trajectory_csv.cpp src/motion/trajectory_yaml.cpp
           src/motion/task_set.cpp
   USES cfw_robot)
-# Newton-Euler and the reaction regressor.
+# Newton-Euler and the reaction regressor (src/dynamics/regressor.hpp: private).
 cfw_layer(dynamics
-  HEADERS dynamics.hpp newton_euler.hpp regressor.hpp reaction_history.hpp
+  HEADERS dynamics.hpp newton_euler.hpp reaction_history.hpp
   SOURCES src/dynamics/newton_euler.cpp src/dynamics/regressor.cpp src/dynamics/reaction_history.cpp
   USES cfw_motion)
 # The plugin interfaces (model, objective, solver), the reactions objectives see, the Problem
 # value type that assembles and checks them, and the boundary every plugin call crosses.
 cfw_layer(problem
   HEADERS model.hpp objective.hpp reactions.hpp solver.hpp problem.hpp plugin.hpp boundary.hpp
-  SOURCES src/problem/interfaces.cpp src/problem/summary.cpp src/problem/reactions.cpp
+  SOURCES src/problem/interfaces.cpp src/problem/summary.cpp src/problem/reactions.cpp src/problem/reduction.cpp
           src/problem/composed_objective.cpp src/problem/problem.cpp src/problem/boundary.cpp
           src/problem/plugin_files.cpp
   USES cfw_dynamics)
@@ -99,6 +99,17 @@ target_include_directories(cfw PUBLIC
 target_link_libraries(cfw PUBLIC Eigen3::Eigen PRIVATE fmt::fmt yaml-cpp Boost::boost
   PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::ASSIMP $<BUILD_INTERFACE:cfw_mujoco> $<BUILD_INTERFACE:cfw_cholmod> OpenSSL::Crypto ${CMAKE_DL_LIBS})
 set_target_properties(cfw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# In-tree tools only (tests, bench): libcfw and the kernel's private headers (src/<layer>: the
+# regressor, the reduction, the design space), never installed. libcfw exports their symbols, but
+# no installed header declares them, so they are not part of the plugin ABI (docs/sdk.md, "ABI").
+add_library(cfw_internal INTERFACE)
+add_library(cfw::internal ALIAS cfw_internal)
+foreach(layer IN LISTS cfw_layers)
+  string(REGEX REPLACE "^cfw_" "" layer ${layer})
+  target_include_directories(cfw_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer})
+endforeach()
+target_link_libraries(cfw_internal INTERFACE cfw)
 
 # Not in the runtime: the conformance checks (cfw/conformance.hpp), a test tool for plugin authors,
 # in their own library above libcfw (tests, examples/check_plugins and the SDK link it).

@@ -3,8 +3,9 @@
 # the documentation it must match). Each is one CTest test of the same name.
 # The build's paths reach the tests through paths.hpp, defined in paths.cpp alone, so that the other
 # test files compile the same in every clone (a compiler-cache hit in CI).
+# Tests may include the kernel's private headers (cfw::internal, framework/CMakeLists.txt).
 add_library(cfw_test_main STATIC main.cpp paths.cpp)
-target_link_libraries(cfw_test_main PUBLIC doctest::doctest cfw::framework fmt::fmt)
+target_link_libraries(cfw_test_main PUBLIC doctest::doctest cfw::internal fmt::fmt)
 target_compile_options(cfw_test_main PUBLIC "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/paths.hpp")
 set_source_files_properties(paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "CFW_PATH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CFW_PATH_CLI=\"$<TARGET_FILE:cfw_cli>\";CFW_PATH_FIXTURE_DIR=\"${CMAKE_CURRENT_BINARY_DIR}/fixtures\"")

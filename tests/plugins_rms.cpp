@@ -1,3 +1,4 @@
+#include "reduction.hpp"  // the kernel's private reduction (cfw::internal)
 #include "support.hpp"
 
 #include <cfw/error.hpp>

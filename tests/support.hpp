@@ -1,6 +1,8 @@
 // Helpers shared by the tests: the paper's tables, random states, running the CLI.
 #pragma once
 
+#include "regressor.hpp"  // the kernel's private Regressor (cfw::internal)
+
 #include <cfw/dynamics.hpp>
 #include <cfw/objective.hpp>
 #include <cfw/reactions.hpp>

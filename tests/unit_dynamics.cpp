@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <numbers>
+#include <optional>
 
 using namespace cfw;
 
@@ -131,4 +132,27 @@ TEST_CASE("dynamics: wrench rows for full and constraint magnitudes") {
   const RmsTable rms = rms_table(reaction_history(default_robot(), default_trajectory(6)));
   CHECK(rms.moment_constraint[4] == doctest::Approx(0.096).epsilon(0.01));
   CHECK(rms.moment_constraint[5] == doctest::Approx(0.075).epsilon(0.01));
+}
+
+TEST_CASE("reactions: a ReactionModel made from a robot and a trajectory keeps its own regressor") {
+  const Trajectory trajectory = test::random_states(6, 40, 3);
+  const Regressor regressor(default_robot(), trajectory);
+  const ReactionModel borrowed(regressor);
+  std::optional<ReactionModel> owned;
+  {
+    const Robot robot = default_robot();
+    const Trajectory copy = trajectory;
+    owned.emplace(robot, copy);  // both gone below: the model holds what it needs
+  }
+  const ReactionModel copy = *owned;  // copies share the state
+  owned.reset();
+  CHECK(copy.joint_count() == 6);
+  CHECK(copy.sample_count() == 40);
+  CHECK(copy.variable_count() == 60);
+  CHECK(copy.joint_type(1) == JointType::revolute);
+  CHECK(copy.robot().joint_count() == 6);
+  CHECK(copy.trajectory().q == trajectory.q);
+  const std::vector<Index> rows{force_x, moment_z};
+  CHECK(copy.mean_square_gram(2, rows) == borrowed.mean_square_gram(2, rows));
+  CHECK(copy.affine_rows(4, rows) == borrowed.affine_rows(4, rows));
 }

@@ -1,3 +1,4 @@
+#include "design_space.hpp"  // the kernel's private DesignSpace (cfw::internal)
 #include "support.hpp"
 
 #include <cfw/error.hpp>

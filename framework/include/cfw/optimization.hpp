@@ -104,7 +104,7 @@ struct OptimizationResult {
   ReactionHistory original_history, optimized_history;
   std::vector<LinkDesign> links;
   Index variable_count = 0;     // the model's variables plus the objective's auxiliary ones
-  Index pinned_directions = 0;  // flat directions held at the start point (see Reduction)
+  Index pinned_directions = 0;  // flat directions held at the start point (pinned: no objective sees them)
   SolverSummary summary;
   Certificate certificate;  // of the solver's point, computed by the kernel (certificate.hpp)
   double setup_seconds = 0;  // regressor, model and objective preparation
@@ -131,21 +131,6 @@ LoadedPlugins load_plugins(const PluginRegistry& registry, const OptimizationReq
 
 // The model's parametrisation of `robot`, validated (PluginError naming `model_plugin`).
 Parametrisation parametrise(Model& model, const std::string& model_plugin, const Robot& robot);
-
-// Where the solver works: the model's parametrisation with the directions that change no
-// reaction pinned at the start (pin_insensitive_directions), and the start point.
-struct DesignSpace {
-  Parametrisation model;               // as the model gives it
-  std::optional<Reduction> reduction;  // none: the solved variables are the model's
-  Parametrisation solved;              // what the solver sees
-  StartPoint start;                    // in the model's variables (nearest_design)
-  Vector solver_start;                 // the start in the solved variables
-  Index pinned_directions() const;
-  // A point of the solved variables (then auxiliary ones) in the model's variables (then the same auxiliaries).
-  Vector model_point(const Vector& x) const;
-};
-DesignSpace design_space(const Parametrisation& model_parametrisation, const ReactionModel& reactions,
-                         const Vector& original_parameters);
 
 // Refuses (OptionError) a problem the solver cannot take, naming `solver` and what the problem has.
 void check_capabilities(const Problem& problem, const SolverCapabilities& can, const std::string& solver);

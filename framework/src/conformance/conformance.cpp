@@ -18,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <set>
 #include <utility>
@@ -792,17 +793,16 @@ Report check_plugin(const PluginRegistry& registry, PluginKind kind, const std::
       // The objective is checked on settings.model's parametrisation of settings.robot.
       std::shared_ptr<Model> model;
       Parametrisation parametrisation;
-      std::unique_ptr<Regressor> regressor;
+      std::optional<ReactionModel> reactions;
       if (!guarded(report, plugin, "setup", "setting up model " + settings.model, [&] {
             model = registry.create_model(settings.model, settings.model_options);
             parametrisation = parametrise(*model, label(PluginKind::model, settings.model), settings.robot);
-            regressor = std::make_unique<Regressor>(settings.robot, trajectory_for(settings));
+            reactions.emplace(settings.robot, trajectory_for(settings));
           }))
         break;
-      const ReactionModel reactions(*regressor);
       const RegistryObjectives factory(registry);  // valid until prepare() returns
       if (!guarded(report, plugin, "create", "use_factory()", [&] { objective->use_factory(factory); })) break;
-      report.append(check_objective(plugin, *objective, reactions, parametrisation, settings));
+      report.append(check_objective(plugin, *objective, *reactions, parametrisation, settings));
       break;
     }
     case PluginKind::solver: {

@@ -2,8 +2,8 @@
 // code with the direct path in newton_euler.cpp, so the tests comparing them mean something).
 #include "kinematics.hpp"
 #include "memory.hpp"
+#include "regressor.hpp"
 
-#include <cfw/regressor.hpp>
 #include <cfw/error.hpp>
 
 #include <fmt/format.h>

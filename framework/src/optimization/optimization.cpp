@@ -1,3 +1,4 @@
+#include "design_space.hpp"
 #include "observed_objective.hpp"
 
 #include <cfw/boundary.hpp>
@@ -290,8 +291,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.moment_mode = call_plugin(plugins.objective_plugin, "moment_mode", [&] { return plugins.objective->moment_mode(); })
                            .value_or(MomentMode::full);
   const auto setup_start = std::chrono::steady_clock::now();
-  const Regressor regressor(robot, request.trajectory);
-  const ReactionModel reactions(regressor);
+  const ReactionModel reactions(robot, request.trajectory);
   const DesignSpace space =
       design_space(parametrise(*plugins.model, plugins.model_plugin, robot), reactions, robot.inertial_parameters());
   result.realizable_variant = call_plugin(plugins.model_plugin, "realizable_variant",

@@ -1,154 +1,62 @@
 #include "memory.hpp"
+#include "regressor.hpp"
 
 #include <cfw/error.hpp>
 #include <cfw/reactions.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
-
-#include <limits>
 
 namespace cfw {
 
-ReactionModel::ReactionModel(const Regressor& regressor) : regressor_(regressor) {}
-const Robot& ReactionModel::robot() const { return regressor_.robot(); }
+struct ReactionModel::State {
+  std::shared_ptr<const Regressor> regressor;  // owned, or (the kernel's) shared without ownership
+};
 
+ReactionModel::ReactionModel(const Robot& robot, const Trajectory& trajectory)
+    : state_(std::make_shared<const State>(State{std::make_shared<const Regressor>(robot, trajectory)})) {}
+ReactionModel::ReactionModel(const Regressor& regressor)
+    : state_(std::make_shared<const State>(State{std::shared_ptr<const Regressor>(std::shared_ptr<void>(), &regressor)})) {}
+
+Index ReactionModel::joint_count() const { return state_->regressor->joint_count(); }
+Index ReactionModel::sample_count() const { return state_->regressor->sample_count(); }
+const Trajectory& ReactionModel::trajectory() const { return state_->regressor->trajectory(); }
+const Robot& ReactionModel::robot() const { return state_->regressor->robot(); }
+Index ReactionModel::variable_count() const { return state_->regressor->parameter_count(); }
+JointType ReactionModel::joint_type(Index joint) const { return state_->regressor->joint_type(joint); }
+
+namespace {
 // Objectives keep one matrix per joint and quantity (force, moment), so each request is checked
 // as that many: the first one already refuses a problem too large, before anything is built.
-void ReactionModel::require_terms_memory(double bytes_per_term, const std::string& what) const {
-  const Index terms = 2 * joint_count();
+void require_terms_memory(const ReactionModel& reactions, double bytes_per_term, const std::string& what) {
+  const Index terms = 2 * reactions.joint_count();
   require_memory(static_cast<double>(terms) * bytes_per_term,
                  fmt::format("the objective's {} ({} of them, one per joint and force or moment, over {} inertial "
                              "parameters)",
-                             what, terms, variable_count()));
+                             what, terms, reactions.variable_count()));
 }
+}  // namespace
 
 // Joint `joint` carries links joint..n: its regressor covers the last 10(n - joint) parameters.
 Matrix ReactionModel::mean_square_gram(Index joint, const std::vector<Index>& rows) const {
   const Index size = variable_count() + 1;
-  require_terms_memory(static_cast<double>(size) * size * sizeof(double), fmt::format("Gram matrices of {} x {}", size, size));
+  require_terms_memory(*this, static_cast<double>(size) * size * sizeof(double),
+                       fmt::format("Gram matrices of {} x {}", size, size));
   const Index columns = kLinkParameters * (joint_count() - joint);
   Matrix gram = Matrix::Zero(size, size);
   auto block = gram.block(variable_count() - columns, variable_count() - columns, columns, columns);
-  for (const Index r : rows) block += regressor_.row_gram(joint, r);
+  for (const Index r : rows) block += state_->regressor->row_gram(joint, r);
   return gram;
 }
 
 Matrix ReactionModel::affine_rows(Index joint, const std::vector<Index>& rows) const {
   const Index height = static_cast<Index>(rows.size()) * sample_count(), width = variable_count() + 1;
-  require_terms_memory(static_cast<double>(height) * static_cast<double>(width) * sizeof(double),
+  require_terms_memory(*this, static_cast<double>(height) * static_cast<double>(width) * sizeof(double),
                        fmt::format("per-sample rows, {} x {} ({} rows x {} samples)", height, width, rows.size(),
                                    sample_count()));
   const Index columns = kLinkParameters * (joint_count() - joint);
   Matrix result = Matrix::Zero(height, width);
-  result.middleCols(variable_count() - columns, columns) = regressor_.rows(joint, rows);
+  result.middleCols(variable_count() - columns, columns) = state_->regressor->rows(joint, rows);
   return result;
-}
-
-}  // namespace cfw
-
-namespace cfw {
-
-namespace {
-
-// How much each direction of x changes the reactions: the quadratic form x^T M^T G M x, G the sum
-// over joints and wrench rows of the mean-square Gram over phi. Its eigenvalues at round-off level
-// (below kFlat of the largest) belong to directions that change nothing.
-constexpr double kFlat = 1e-13;
-
-Matrix phi_gram(const ReactionModel& reactions) {
-  const Index np = reactions.variable_count();
-  const std::vector<Index> all_rows{force_x, force_y, force_z, moment_x, moment_y, moment_z};
-  Matrix gram = Matrix::Zero(np, np);
-  for (Index j = 0; j < reactions.joint_count(); ++j)
-    gram += reactions.mean_square_gram(j, all_rows).topLeftCorner(np, np);
-  return gram;
-}
-
-// M^T G M, dense in the model's variables: refused (InputError) beyond the memory limit.
-Eigen::SelfAdjointEigenSolver<Matrix> variable_gram_eigen(const ReactionModel& reactions, const Parametrisation& p) {
-  const double nx = static_cast<double>(p.variable_count());
-  require_memory(3 * nx * nx * sizeof(double), fmt::format("the insensitive directions of {} design variables", nx));
-  const Matrix map = p.map;
-  return Eigen::SelfAdjointEigenSolver<Matrix>(Matrix(map.transpose() * phi_gram(reactions) * map));
-}
-
-// The sensitive directions (orthonormal, variables x k) and their eigenvalues, ascending.
-struct Sensitivity {
-  Matrix sensitive;
-  Vector eigenvalues;
-  Index flat = 0;  // variables - k
-};
-
-// With more variables than phi the form has rank <= 10n: its eigenvectors of non-zero eigenvalue
-// are the right singular vectors of S = R M (G = R^T R), from the small eigenproblem S S^T, in
-// O(variables (10n)^2); otherwise the variables' own eigenproblem.
-Sensitivity sensitivity(const ReactionModel& reactions, const Parametrisation& p) {
-  const Index nx = p.variable_count(), np = reactions.variable_count();
-  Sensitivity s;
-  if (nx <= np) {
-    const auto eigen = variable_gram_eigen(reactions, p);
-    const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
-    while (s.flat < nx && eigen.eigenvalues()[s.flat] <= kFlat * largest) ++s.flat;
-    s.sensitive = eigen.eigenvectors().rightCols(nx - s.flat);
-    s.eigenvalues = eigen.eigenvalues().tail(nx - s.flat);
-    return s;
-  }
-  const Eigen::SelfAdjointEigenSolver<Matrix> g(phi_gram(reactions));
-  const Matrix root = g.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * g.eigenvectors().transpose();
-  const Matrix scaled = root * p.map;  // np x nx
-  const Eigen::SelfAdjointEigenSolver<Matrix> small(Matrix(scaled * scaled.transpose()));
-  const double largest = small.eigenvalues().cwiseAbs().maxCoeff();
-  Index small_flat = 0;
-  while (small_flat < np && small.eigenvalues()[small_flat] <= kFlat * largest) ++small_flat;
-  const Index k = np - small_flat;
-  s.eigenvalues = small.eigenvalues().tail(k);
-  s.sensitive = scaled.transpose() * small.eigenvectors().rightCols(k) * s.eigenvalues.cwiseSqrt().cwiseInverse().asDiagonal();
-  s.flat = nx - k;
-  return s;
-}
-
-}  // namespace
-
-Matrix insensitive_directions(const ReactionModel& reactions, const Parametrisation& p) {
-  const auto eigen = variable_gram_eigen(reactions, p);
-  const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
-  Index flat = 0;
-  while (flat < p.variable_count() && eigen.eigenvalues()[flat] <= kFlat * largest) ++flat;
-  return eigen.eigenvectors().leftCols(flat);
-}
-
-std::optional<Reduction> pin_insensitive_directions(const Parametrisation& p, const ReactionModel& reactions) {
-  if (!p.lower.array().isInf().all() || !p.upper.array().isInf().all()) return std::nullopt;
-  const Sensitivity s = sensitivity(reactions, p);
-  if (s.flat == 0) return std::nullopt;
-  // The linear rows must not see the insensitive directions: each row lies in the sensitive span.
-  if (p.linear.count() > 0) {
-    const Matrix outside = p.linear.matrix - (p.linear.matrix * s.sensitive) * s.sensitive.transpose();
-    if (outside.cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, p.linear.matrix.cwiseAbs().maxCoeff())) return std::nullopt;
-  }
-  // The sensitive directions, each scaled by 1/sqrt(eigenvalue): a unit step along any reduced
-  // variable changes the mean-square reactions equally, which conditions the problem for
-  // first-order and derivative-free solvers (SLSQP 219 -> 89 evaluations, COBYLA converges).
-  const Matrix basis = s.sensitive * s.eigenvalues.cwiseSqrt().cwiseInverse().asDiagonal();
-  return Reduction{basis, p.start};
-}
-
-Parametrisation reduce(const Parametrisation& p, const Reduction& r) {
-  Parametrisation reduced;
-  const Index nz = r.basis.cols();
-  reduced.map = Matrix(p.map * r.basis).sparseView();
-  reduced.offset = p.offset + p.map * r.origin;
-  reduced.lower = Vector::Constant(nz, -std::numeric_limits<double>::infinity());
-  reduced.upper = Vector::Constant(nz, std::numeric_limits<double>::infinity());
-  reduced.linear.matrix = p.linear.matrix * r.basis;
-  const Vector shift = p.linear.matrix * r.origin;
-  reduced.linear.lower = p.linear.lower - shift;
-  reduced.linear.upper = p.linear.upper - shift;
-  reduced.linear.names = p.linear.names;
-  reduced.start = Vector::Zero(nz);
-  for (Index i = 0; i < nz; ++i) reduced.variable_names.push_back(fmt::format("z{}", i + 1));
-  return reduced;
 }
 
 }  // namespace cfw

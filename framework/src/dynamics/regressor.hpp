@@ -1,4 +1,6 @@
-// The linear regressor that makes joint reactions cheap: w_i(t) = Y_i(t) phi.
+// The linear regressor that makes joint reactions cheap: w_i(t) = Y_i(t) phi. Private to libcfw (not
+// installed): plugins see it through ReactionModel (cfw/reactions.hpp), whose layout does not
+// depend on this one.
 #pragma once
 
 #include <cfw/newton_euler.hpp>
