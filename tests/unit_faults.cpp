@@ -245,7 +245,7 @@ TEST_CASE("faults: under a time limit Problem keeps the best point, feasible fir
   p.linear.lower = Vector::Ones(1);
   p.linear.upper = Vector::Constant(1, std::numeric_limits<double>::infinity());
   const Sum sum;
-  const Problem problem(p, sum, "objective sum");
+  Problem problem(p, sum, "objective sum");
   CHECK(problem.seconds_left() == std::numeric_limits<double>::infinity());
   problem.objective(point(0.1, 0.1));  // not kept: no time limit yet
   CHECK(problem.best_point().size() == 0);
@@ -278,7 +278,7 @@ TEST_CASE("faults: under a time limit Problem keeps the best point, feasible fir
 
 TEST_CASE("faults: ipopt and nlopt stop by themselves at Problem's time limit with status time_limit") {
   const SlowRosenbrock rosenbrock;
-  const Problem problem(box(point(-5, -5), point(5, 5), point(-1.2, 1)), rosenbrock, "objective rosenbrock");
+  Problem problem(box(point(-5, -5), point(5, 5), point(-1.2, 1)), rosenbrock, "objective rosenbrock");
   const PluginRegistry registry;
   for (const std::string solver : {"ipopt", "nlopt"}) {
     INFO(solver);

@@ -326,14 +326,23 @@ TEST_CASE("optimization steps: solve_once measures what the kernel reports; judg
   const Regressor regressor(request.robot, request.trajectory);
   const Parametrisation parametrisation = registry.create_model("sevenpoint", {{"nonnegative", "true"}})->parametrise(request.robot);
   const auto objective = test::composed(registry.create_objective("rms", {}), regressor, parametrisation);
-  const Problem problem(parametrisation, *objective, "objective rms", parametrisation.start);
+  Problem problem(parametrisation, *objective, "objective rms", parametrisation.start);
   const auto solver = registry.create_solver("ipopt", {});
-  std::vector<bool> observed;
+  problem.objective(problem.start());  // before the solve: not observed
+  long observed = 0;
+  double last = 0;
   SolveLimits limits;
-  limits.observe = [&observed](bool on) { observed.push_back(on); };
+  limits.on_evaluation = [&](long evaluation, double value) {
+    CHECK(evaluation == ++observed);
+    last = value;
+  };
   SolverSummary summary = solve_once(*solver, "solver ipopt", problem, limits);
-  CHECK(observed == std::vector<bool>{true, false});
   REQUIRE(is_success(summary.status));
+  // Every objective value of the solve (the lifted ones too), numbered from 1; none after it.
+  CHECK(observed == summary.evaluations.objective);
+  CHECK(last > 0);
+  problem.objective(problem.start());
+  CHECK(observed == summary.evaluations.objective);
   CHECK(summary.solver == "ipopt");
   CHECK(summary.evaluations.objective > 0);
   CHECK(summary.evaluations.gradient > 0);

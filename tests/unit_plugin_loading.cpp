@@ -1,6 +1,8 @@
 #include "support.hpp"
 
 #include <cfw/error.hpp>
+#include <cfw/problem.hpp>
+#include <cfw/reactions.hpp>
 #include <cfw/registry.hpp>
 
 #include <doctest/doctest.h>
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 
 using namespace cfw;
 namespace fs = std::filesystem;
@@ -17,6 +20,13 @@ namespace fs = std::filesystem;
 namespace {
 std::string fixture(const char* dir) { return std::string(CFW_FIXTURE_DIR) + "/" + dir; }
 }  // namespace
+
+// Plugins hold these by reference and call their members, all out of line: what libcfw keeps in
+// them can change without changing what a plugin compiled against them relies on (docs/sdk.md, "ABI").
+TEST_CASE("plugins: the opaque types plugins see are one pointer to state only libcfw knows") {
+  CHECK(sizeof(Problem) == sizeof(void*));
+  CHECK(sizeof(ReactionModel) == sizeof(std::shared_ptr<const void>));
+}
 
 TEST_CASE("plugins: the shipped plugins are found beside libcfw, with their options") {
   const PluginRegistry registry;

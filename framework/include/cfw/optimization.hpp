@@ -136,24 +136,24 @@ Parametrisation parametrise(Model& model, const std::string& model_plugin, const
 void check_capabilities(const Problem& problem, const SolverCapabilities& can, const std::string& solver);
 
 // The time limit of a solve (OptimizationRequest::time_limit): solvers are told `limit`, and
-// Problem's evaluations throw past `stop`. `observe(true/false)` brackets the solver's call.
+// Problem's evaluations throw past `stop`. `on_evaluation` observes the objective values of the
+// solver's call (Problem::set_observer), numbered from 1, and none after it.
 struct SolveLimits {
   double seconds = 0;  // 0: none
   std::chrono::steady_clock::time_point limit = std::chrono::steady_clock::time_point::max();
   std::chrono::steady_clock::time_point stop = std::chrono::steady_clock::time_point::max();
-  std::function<void(bool)> observe;
+  Problem::Observer on_evaluation;
 };
 // One solve from problem.start(): the solver's result (or, stopped by cfw at the time limit, the
 // best point evaluated), its point checked (PluginError naming `solver_plugin` when it is not
 // finite or of the problem's size), with the evaluations and seconds the kernel measured.
-SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, const Problem& problem,
-                         const SolveLimits& limits);
+SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, Problem& problem, const SolveLimits& limits);
 // Constraint screening (Objective::update_working_set): after a successful solve, the rows the
 // point violates are added and the problem re-solved from it by `solve`, until the working set
 // settles (else iteration_limit after kMaxScreeningRounds); `summary` becomes the rounds' total.
 void solve_screened(SolverSummary& summary, std::optional<Problem>& problem, Objective& objective,
                     const std::string& objective_plugin, const Parametrisation& parametrisation,
-                    const std::function<SolverSummary(const Problem&)>& solve);
+                    const std::function<SolverSummary(Problem&)>& solve);
 // The kernel's verdict on the solver's point: x at its tight auxiliaries (Objective::
 // auxiliary_start), its violation and objective, the certificate (its contract checked) and the
 // status judged_status gives against summary.initial_objective (the start's). Returns the

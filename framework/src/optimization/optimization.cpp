@@ -1,5 +1,4 @@
 #include "design_space.hpp"
-#include "observed_objective.hpp"
 
 #include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
@@ -183,18 +182,17 @@ Vector DesignSpace::model_point(const Vector& x) const {
   return point;
 }
 
-SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, const Problem& problem,
-                         const SolveLimits& limits) {
+SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, Problem& problem, const SolveLimits& limits) {
   problem.reset_counts();
   const auto solve_start = std::chrono::steady_clock::now();
   if (limits.seconds > 0) problem.set_time_limit(limits.limit, limits.stop);
   SolverSummary summary;
-  if (limits.observe) limits.observe(true);
+  problem.set_observer(limits.on_evaluation);
   try {
     static_cast<SolverResult&>(summary) = call_plugin(solver_plugin, "solve", [&] { return solver.solve(problem); });
   } catch (const TimeLimitReached&) {
   }
-  if (limits.observe) limits.observe(false);
+  problem.set_observer({});
   problem.rethrow_fault();  // an objective's fault that the solver caught and did not pass on
   const auto unlimited = std::chrono::steady_clock::time_point::max();
   problem.set_time_limit(unlimited, unlimited);  // the results below are evaluated in full
@@ -207,7 +205,7 @@ SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, const
 
 void solve_screened(SolverSummary& summary, std::optional<Problem>& problem, Objective& objective,
                     const std::string& objective_plugin, const Parametrisation& parametrisation,
-                    const std::function<SolverSummary(const Problem&)>& solve) {
+                    const std::function<SolverSummary(Problem&)>& solve) {
   summary.working_set_rows.push_back(problem->nonlinear_count());
   const Index m = problem->model_variable_count();
   bool settled = false;
@@ -300,8 +298,7 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   result.pinned_directions = space.pinned_directions();
   // The objective works on the inertial parameters; the kernel composes it with the model's map.
   call_plugin(plugins.objective_plugin, "prepare", [&] { plugins.objective->prepare(reactions); });
-  ObservedObjective observed(*plugins.objective, request.on_evaluation);
-  ComposedObjective solved(observed, space.solved, plugins.objective_plugin);  // over the solved variables
+  ComposedObjective solved(*plugins.objective, space.solved, plugins.objective_plugin);  // over the solved variables
   // A screening objective chooses its first working set at the start point, before the Problem
   // (which takes the Jacobian's pattern of the working set) exists.
   const bool screened = call_plugin(plugins.objective_plugin, "update_working_set", [&] {
@@ -329,8 +326,8 @@ OptimizationResult optimize(const PluginRegistry& registry, const OptimizationRe
   limits.seconds = request.time_limit;
   limits.limit = deadline_after(started, request.time_limit);
   limits.stop = deadline_after(limits.limit, std::min(0.1 * request.time_limit, 0.5));
-  limits.observe = [&observed](bool on) { observed.observe(on); };
-  const auto solve = [&](const Problem& p) { return solve_once(*plugins.solver, plugins.solver_plugin, p, limits); };
+  limits.on_evaluation = request.on_evaluation;
+  const auto solve = [&](Problem& p) { return solve_once(*plugins.solver, plugins.solver_plugin, p, limits); };
   result.summary = solve(*problem);
   // Re-solved from the last point with the rows it violates added, until it violates none. The
   // reported point keeps the model variables solved for, with the auxiliaries the full problem

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 namespace cfw {
@@ -69,10 +70,74 @@ void validate(const Parametrisation& p, const std::string& model) {
   require_finite(p.start, "start point");
 }
 
+// What a Problem keeps: the problem as checked at construction, and what its evaluations
+// change (counts, fault, time limit, best point, the Jacobian pattern taken when first needed).
+// Its members are those of Problem, which forwards to them.
+struct Problem::State {
+  State(const Parametrisation& p, const Objective& objective, std::string objective_plugin,
+        const std::optional<Vector>& model_start);
+
+  const Objective& objective_;
+  Index model_variables_ = 0;
+  Vector lower_, upper_, start_;
+  Matrix linear_;
+  Vector linear_lower_, linear_upper_;
+  Vector nonlinear_lower_, nonlinear_upper_;
+  Index jacobian_nonzeros_ = 0;
+  std::vector<int> jacobian_rows_, jacobian_columns_;  // the pattern fixed at the start point
+  bool pattern_known_ = false;                         // jacobian_rows_ and _columns_ are set
+  EvaluationCounts counts_;
+  std::string objective_plugin_;
+  std::vector<std::string> variable_names_;  // the model's, then "auxiliary k"
+  std::exception_ptr fault_;
+  std::chrono::steady_clock::time_point limit_ = std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();  // stop
+  bool time_limit_reached_ = false;
+  Vector best_x_;
+  double best_objective_ = 0, best_violation_ = 0;
+  const ComposedObjective* composed_ = nullptr;    // the objective, when it is one
+  std::vector<int> lifted_rows_, lifted_columns_;  // the lifted Jacobian's pattern at lift(start_)
+  Observer observer_;
+  long observed_ = 0;  // values since the observer was set
+
+  Index variable_count() const { return lower_.size(); }
+  Index nonlinear_count() const { return nonlinear_lower_.size(); }
+  Index linear_count() const { return linear_.rows(); }
+  bool liftable() const { return composed_ != nullptr; }
+  bool prefers_lifted() const;
+  Index parameter_count() const;
+
+  template <class Body>
+  auto evaluate(const char* call, Body&& body);
+  void check_point(const VectorRef& x, const char* call) const;
+  void check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const;
+  void check_finite(const char* call, const SparseRowMatrix& jacobian) const;
+  void require_pattern();
+  void check_lifted_point(const VectorRef& v, const char* call) const;
+  void keep_if_best(const VectorRef& x, double value);
+  void observe(double value);
+  Vector constraint_values(const VectorRef& x);
+
+  Vector with_auxiliary_start(const VectorRef& model_x);
+  double objective(const VectorRef& x);
+  Vector gradient(const VectorRef& x);
+  Matrix hessian(const VectorRef& x, double sigma, const VectorRef& multipliers);
+  Vector nonlinear(const VectorRef& x);
+  Matrix nonlinear_jacobian(const VectorRef& x);
+  SparseRowMatrix nonlinear_jacobian_sparse(const VectorRef& x);
+  double constraint_violation(const VectorRef& x);
+  Vector lift(const VectorRef& x) const;
+  double lifted_objective(const VectorRef& v);
+  Vector lifted_gradient(const VectorRef& v);
+  Matrix lifted_hessian(const VectorRef& v, double sigma, const VectorRef& multipliers);
+  Vector lifted_nonlinear(const VectorRef& v);
+  SparseRowMatrix lifted_jacobian_sparse(const VectorRef& v);
+};
+
 // Every call into the objective: a fault (PluginError) is kept and rethrown by every later
 // evaluation; past the deadline nothing more is evaluated.
 template <class Body>
-auto Problem::evaluate(const char* call, Body&& body) const {
+auto Problem::State::evaluate(const char* call, Body&& body) {
   if (fault_) std::rethrow_exception(fault_);
   if (deadline_ != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() >= deadline_) {
     time_limit_reached_ = true;
@@ -87,7 +152,7 @@ auto Problem::evaluate(const char* call, Body&& body) const {
 }
 
 // A point from a solver with NaN or infinite entries is the solver's fault, not the objective's.
-void Problem::check_point(const VectorRef& x, const char* call) const {
+void Problem::State::check_point(const VectorRef& x, const char* call) const {
   if (x.size() != variable_count())
     throw PluginError(fmt::format("{}: {} was asked for a point of size {}, expected {}: the solver's fault",
                                   objective_plugin_, call, x.size(), variable_count()));
@@ -99,7 +164,7 @@ void Problem::check_point(const VectorRef& x, const char* call) const {
 
 // `rows` x `cols` expected, every entry finite. Rows count constraints or variables; columns are
 // variables.
-void Problem::check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const {
+void Problem::State::check_result(const char* call, const Eigen::Ref<const Matrix>& value, Index rows, Index cols, bool constraint_rows) const {
   if (value.rows() != rows || value.cols() != cols)
     throw PluginError(cols == 1 ? fmt::format("{}: {} returned {} entries, expected {}", objective_plugin_, call,
                                               value.rows() * value.cols(), rows)
@@ -124,8 +189,8 @@ Vector Problem::start_point(const Parametrisation& p, const Objective& objective
   return start;
 }
 
-Problem::Problem(const Parametrisation& p, const Objective& objective, std::string objective_plugin,
-                 const std::optional<Vector>& model_start)
+Problem::State::State(const Parametrisation& p, const Objective& objective, std::string objective_plugin,
+                      const std::optional<Vector>& model_start)
     : objective_(objective), objective_plugin_(std::move(objective_plugin)) {
   validate(p);
   const Index nx = p.variable_count();
@@ -184,7 +249,7 @@ Problem::Problem(const Parametrisation& p, const Objective& objective, std::stri
 
 // The x-space Jacobian's pattern, at the start point: at construction, or (for a problem that
 // prefers the lifted form, where it can be large) when first asked for.
-void Problem::require_pattern() const {
+void Problem::State::require_pattern() {
   if (pattern_known_ || nonlinear_count() == 0) return;
   const SparseRowMatrix pattern = evaluate("sparse_constraint_jacobian", [&] {
     SparseRowMatrix j = objective_.sparse_constraint_jacobian(start_);
@@ -198,20 +263,7 @@ void Problem::require_pattern() const {
   pattern_known_ = true;
 }
 
-Index Problem::nonlinear_jacobian_nonzeros() const {
-  require_pattern();
-  return jacobian_nonzeros_;
-}
-const std::vector<int>& Problem::nonlinear_jacobian_row_starts() const {
-  require_pattern();
-  return jacobian_rows_;
-}
-const std::vector<int>& Problem::nonlinear_jacobian_columns() const {
-  require_pattern();
-  return jacobian_columns_;
-}
-
-Vector Problem::with_auxiliary_start(const VectorRef& model_x) const {
+Vector Problem::State::with_auxiliary_start(const VectorRef& model_x) {
   check_size(objective_plugin_, "auxiliary_start argument", model_x.size(), model_variables_);
   const Index na = variable_count() - model_variables_;
   Vector x(variable_count());
@@ -227,23 +279,9 @@ Vector Problem::with_auxiliary_start(const VectorRef& model_x) const {
   return x;
 }
 
-void Problem::set_time_limit(std::chrono::steady_clock::time_point limit, std::chrono::steady_clock::time_point stop) const {
-  limit_ = limit;
-  deadline_ = stop;
-}
-
-double Problem::seconds_left() const {
-  if (limit_ == std::chrono::steady_clock::time_point::max()) return std::numeric_limits<double>::infinity();
-  return std::max(0.0, std::chrono::duration<double>(limit_ - std::chrono::steady_clock::now()).count());
-}
-
-void Problem::rethrow_fault() const {
-  if (fault_) std::rethrow_exception(fault_);
-}
-
 // Feasible beats infeasible; then the lower objective, or among infeasible points the smaller
 // violation. Only while a time limit is set: the point reported when it passes.
-void Problem::keep_if_best(const VectorRef& x, double value) const {
+void Problem::State::keep_if_best(const VectorRef& x, double value) {
   if (limit_ == std::chrono::steady_clock::time_point::max()) return;
   const bool best_feasible = best_x_.size() > 0 && best_violation_ <= kFeasible;
   if (best_feasible && value >= best_objective_) return;  // spares the violation
@@ -257,7 +295,7 @@ void Problem::keep_if_best(const VectorRef& x, double value) const {
   best_violation_ = violation;
 }
 
-double Problem::objective(const VectorRef& x) const {
+double Problem::State::objective(const VectorRef& x) {
   check_point(x, "value");
   ++counts_.objective;
   const double value = evaluate("value", [&] {
@@ -266,10 +304,15 @@ double Problem::objective(const VectorRef& x) const {
     return v;
   });
   keep_if_best(x, value);
+  observe(value);
   return value;
 }
 
-Vector Problem::gradient(const VectorRef& x) const {
+void Problem::State::observe(double value) {
+  if (observer_) observer_(++observed_, value);
+}
+
+Vector Problem::State::gradient(const VectorRef& x) {
   check_point(x, "gradient");
   ++counts_.gradient;
   return evaluate("gradient", [&] {
@@ -279,7 +322,7 @@ Vector Problem::gradient(const VectorRef& x) const {
   });
 }
 
-Matrix Problem::hessian(const VectorRef& x, double sigma, const VectorRef& multipliers) const {
+Matrix Problem::State::hessian(const VectorRef& x, double sigma, const VectorRef& multipliers) {
   check_point(x, "hessian");
   check_size(objective_plugin_, "hessian: constraint multipliers", multipliers.size(), nonlinear_count());
   ++counts_.hessian;
@@ -298,7 +341,7 @@ Matrix Problem::hessian(const VectorRef& x, double sigma, const VectorRef& multi
   return h;
 }
 
-Vector Problem::constraint_values(const VectorRef& x) const {
+Vector Problem::State::constraint_values(const VectorRef& x) {
   return evaluate("constraints", [&] {
     Vector c = objective_.constraints(x);
     check_result("constraints", c, nonlinear_count(), 1, true);
@@ -306,13 +349,13 @@ Vector Problem::constraint_values(const VectorRef& x) const {
   });
 }
 
-Vector Problem::nonlinear(const VectorRef& x) const {
+Vector Problem::State::nonlinear(const VectorRef& x) {
   check_point(x, "constraints");
   ++counts_.constraints;
   return constraint_values(x);
 }
 
-Matrix Problem::nonlinear_jacobian(const VectorRef& x) const {
+Matrix Problem::State::nonlinear_jacobian(const VectorRef& x) {
   check_point(x, "constraint_jacobian");
   ++counts_.jacobian;
   return evaluate("constraint_jacobian", [&] {
@@ -322,7 +365,7 @@ Matrix Problem::nonlinear_jacobian(const VectorRef& x) const {
   });
 }
 
-SparseRowMatrix Problem::nonlinear_jacobian_sparse(const VectorRef& x) const {
+SparseRowMatrix Problem::State::nonlinear_jacobian_sparse(const VectorRef& x) {
   check_point(x, "sparse_constraint_jacobian");
   require_pattern();
   ++counts_.jacobian;
@@ -344,7 +387,7 @@ SparseRowMatrix Problem::nonlinear_jacobian_sparse(const VectorRef& x) const {
   });
 }
 
-void Problem::check_finite(const char* call, const SparseRowMatrix& jacobian) const {
+void Problem::State::check_finite(const char* call, const SparseRowMatrix& jacobian) const {
   for (Index r = 0; r < jacobian.outerSize(); ++r)
     for (SparseRowMatrix::InnerIterator it(jacobian, r); it; ++it)
       if (!std::isfinite(it.value()))
@@ -353,7 +396,7 @@ void Problem::check_finite(const char* call, const SparseRowMatrix& jacobian) co
                                       variable_names_[it.col()]));
 }
 
-double Problem::constraint_violation(const VectorRef& x) const {
+double Problem::State::constraint_violation(const VectorRef& x) {
   check_point(x, "constraints");
   double worst = violation(x, lower_, upper_);
   if (linear_count() > 0) worst = std::max(worst, violation(linear_ * x, linear_lower_, linear_upper_));
@@ -367,18 +410,16 @@ const SparseMatrix kNoMap;
 const Vector kNoOffset;
 }  // namespace
 
-bool Problem::prefers_lifted() const { return liftable() && model_variables_ > composed_->parameter_count(); }
-Index Problem::parameter_count() const { return liftable() ? composed_->parameter_count() : 0; }
-const SparseMatrix& Problem::map() const { return liftable() ? composed_->map() : kNoMap; }
-const Vector& Problem::offset() const { return liftable() ? composed_->offset() : kNoOffset; }
+bool Problem::State::prefers_lifted() const { return liftable() && model_variables_ > composed_->parameter_count(); }
+Index Problem::State::parameter_count() const { return liftable() ? composed_->parameter_count() : 0; }
 
-Vector Problem::lift(const VectorRef& x) const {
+Vector Problem::State::lift(const VectorRef& x) const {
   check_point(x, "lift");
   if (!liftable()) throw Error("Problem::lift: the objective is not composed with a model's map");
   return composed_->lift(x);
 }
 
-void Problem::check_lifted_point(const VectorRef& v, const char* call) const {
+void Problem::State::check_lifted_point(const VectorRef& v, const char* call) const {
   if (!liftable()) throw Error(fmt::format("Problem: {} of the lifted form, but the objective is not composed", call));
   const Index expected = parameter_count() + variable_count() - model_variables_;
   if (v.size() != expected)
@@ -390,23 +431,25 @@ void Problem::check_lifted_point(const VectorRef& v, const char* call) const {
                                     objective_plugin_, call, non_finite(v[i]), i));
 }
 
-double Problem::lifted_objective(const VectorRef& v) const {
+double Problem::State::lifted_objective(const VectorRef& v) {
   check_lifted_point(v, "value");
   ++counts_.objective;
-  return evaluate("value", [&] {
+  const double value = evaluate("value", [&] {
     const double f = composed_->inner().value(v);
     if (!std::isfinite(f)) throw PluginError(fmt::format("{}: value returned {}", objective_plugin_, non_finite(f)));
     return f;
   });
+  observe(value);
+  return value;
 }
 
-Vector Problem::lifted_gradient(const VectorRef& v) const {
+Vector Problem::State::lifted_gradient(const VectorRef& v) {
   check_lifted_point(v, "gradient");
   ++counts_.gradient;
   return evaluate("gradient", [&] { return composed_->lifted_gradient(v); });
 }
 
-Matrix Problem::lifted_hessian(const VectorRef& v, double sigma, const VectorRef& multipliers) const {
+Matrix Problem::State::lifted_hessian(const VectorRef& v, double sigma, const VectorRef& multipliers) {
   check_lifted_point(v, "hessian");
   check_size(objective_plugin_, "hessian: constraint multipliers", multipliers.size(), nonlinear_count());
   ++counts_.hessian;
@@ -416,7 +459,7 @@ Matrix Problem::lifted_hessian(const VectorRef& v, double sigma, const VectorRef
   return h;
 }
 
-Vector Problem::lifted_nonlinear(const VectorRef& v) const {
+Vector Problem::State::lifted_nonlinear(const VectorRef& v) {
   check_lifted_point(v, "constraints");
   ++counts_.constraints;
   return evaluate("constraints", [&] {
@@ -426,7 +469,7 @@ Vector Problem::lifted_nonlinear(const VectorRef& v) const {
   });
 }
 
-SparseRowMatrix Problem::lifted_jacobian_sparse(const VectorRef& v) const {
+SparseRowMatrix Problem::State::lifted_jacobian_sparse(const VectorRef& v) {
   check_lifted_point(v, "sparse_constraint_jacobian");
   ++counts_.jacobian;
   return evaluate("sparse_constraint_jacobian", [&] {
@@ -441,6 +484,90 @@ SparseRowMatrix Problem::lifted_jacobian_sparse(const VectorRef& v) const {
                                     objective_plugin_, j.rows(), j.cols(), j.nonZeros(), lifted_columns_.size()));
     return j;
   });
+}
+
+// Problem: the state above, behind one pointer (problem.hpp: the layout plugins see).
+Problem::Problem(const Parametrisation& p, const Objective& objective, std::string objective_plugin,
+                 const std::optional<Vector>& model_start)
+    : state_(std::make_unique<State>(p, objective, std::move(objective_plugin), model_start)) {}
+Problem::~Problem() = default;
+Problem::Problem(Problem&&) noexcept = default;
+Problem& Problem::operator=(Problem&&) noexcept = default;
+
+Index Problem::variable_count() const { return state_->variable_count(); }
+Index Problem::model_variable_count() const { return state_->model_variables_; }
+const Vector& Problem::lower() const { return state_->lower_; }
+const Vector& Problem::upper() const { return state_->upper_; }
+const Vector& Problem::start() const { return state_->start_; }
+const Matrix& Problem::linear_matrix() const { return state_->linear_; }
+const Vector& Problem::linear_lower() const { return state_->linear_lower_; }
+const Vector& Problem::linear_upper() const { return state_->linear_upper_; }
+Index Problem::linear_count() const { return state_->linear_count(); }
+Index Problem::nonlinear_count() const { return state_->nonlinear_count(); }
+const Vector& Problem::nonlinear_lower() const { return state_->nonlinear_lower_; }
+const Vector& Problem::nonlinear_upper() const { return state_->nonlinear_upper_; }
+
+double Problem::objective(const VectorRef& x) const { return state_->objective(x); }
+Vector Problem::gradient(const VectorRef& x) const { return state_->gradient(x); }
+bool Problem::has_hessian() const { return state_->objective_.has_hessian(); }
+Matrix Problem::hessian(const VectorRef& x, double sigma, const VectorRef& multipliers) const {
+  return state_->hessian(x, sigma, multipliers);
+}
+Vector Problem::nonlinear(const VectorRef& x) const { return state_->nonlinear(x); }
+Matrix Problem::nonlinear_jacobian(const VectorRef& x) const { return state_->nonlinear_jacobian(x); }
+SparseRowMatrix Problem::nonlinear_jacobian_sparse(const VectorRef& x) const { return state_->nonlinear_jacobian_sparse(x); }
+Index Problem::nonlinear_jacobian_nonzeros() const {
+  state_->require_pattern();
+  return state_->jacobian_nonzeros_;
+}
+const std::vector<int>& Problem::nonlinear_jacobian_row_starts() const {
+  state_->require_pattern();
+  return state_->jacobian_rows_;
+}
+const std::vector<int>& Problem::nonlinear_jacobian_columns() const {
+  state_->require_pattern();
+  return state_->jacobian_columns_;
+}
+
+bool Problem::liftable() const { return state_->liftable(); }
+bool Problem::prefers_lifted() const { return state_->prefers_lifted(); }
+Index Problem::parameter_count() const { return state_->parameter_count(); }
+const SparseMatrix& Problem::map() const { return liftable() ? state_->composed_->map() : kNoMap; }
+const Vector& Problem::offset() const { return liftable() ? state_->composed_->offset() : kNoOffset; }
+Vector Problem::lift(const VectorRef& x) const { return state_->lift(x); }
+double Problem::lifted_objective(const VectorRef& v) const { return state_->lifted_objective(v); }
+Vector Problem::lifted_gradient(const VectorRef& v) const { return state_->lifted_gradient(v); }
+Matrix Problem::lifted_hessian(const VectorRef& v, double sigma, const VectorRef& multipliers) const {
+  return state_->lifted_hessian(v, sigma, multipliers);
+}
+Vector Problem::lifted_nonlinear(const VectorRef& v) const { return state_->lifted_nonlinear(v); }
+SparseRowMatrix Problem::lifted_jacobian_sparse(const VectorRef& v) const { return state_->lifted_jacobian_sparse(v); }
+const std::vector<int>& Problem::lifted_jacobian_row_starts() const { return state_->lifted_rows_; }
+const std::vector<int>& Problem::lifted_jacobian_columns() const { return state_->lifted_columns_; }
+
+double Problem::constraint_violation(const VectorRef& x) const { return state_->constraint_violation(x); }
+EvaluationCounts Problem::counts() const { return state_->counts_; }
+void Problem::reset_counts() { state_->counts_ = {}; }
+Vector Problem::with_auxiliary_start(const VectorRef& model_x) const { return state_->with_auxiliary_start(model_x); }
+
+void Problem::set_observer(Observer observer) {
+  state_->observer_ = std::move(observer);
+  state_->observed_ = 0;
+}
+
+void Problem::set_time_limit(std::chrono::steady_clock::time_point limit, std::chrono::steady_clock::time_point stop) {
+  state_->limit_ = limit;
+  state_->deadline_ = stop;
+}
+double Problem::seconds_left() const {
+  if (state_->limit_ == std::chrono::steady_clock::time_point::max()) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, std::chrono::duration<double>(state_->limit_ - std::chrono::steady_clock::now()).count());
+}
+bool Problem::time_limit_reached() const { return state_->time_limit_reached_; }
+const Vector& Problem::best_point() const { return state_->best_x_; }
+double Problem::best_objective() const { return state_->best_objective_; }
+void Problem::rethrow_fault() const {
+  if (state_->fault_) std::rethrow_exception(state_->fault_);
 }
 
 }  // namespace cfw
