@@ -26,6 +26,12 @@ std::string fixture(const char* dir) { return std::string(CFW_FIXTURE_DIR) + "/"
 TEST_CASE("plugins: the opaque types plugins see are one pointer to state only libcfw knows") {
   CHECK(sizeof(Problem) == sizeof(void*));
   CHECK(sizeof(ReactionModel) == sizeof(std::shared_ptr<const void>));
+  CHECK(sizeof(Options) == sizeof(std::shared_ptr<const void>));
+  // A default Options has no state: it reads as one that declares nothing.
+  const Options none;
+  CHECK(none.owner().empty());
+  CHECK(none.native().empty());
+  CHECK_THROWS_WITH_AS(none.text("tol"), ": option 'tol' is not declared", OptionError);
 }
 
 TEST_CASE("plugins: the shipped plugins are found beside libcfw, with their options") {

@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,7 +49,8 @@ std::pair<std::string, std::string> parse_assignment(const std::string& text, co
 
 // Option values checked against a spec table. Keys of the form "<prefix>.<name>" where prefix is
 // the plugin's native prefix (e.g. "ipopt") are kept aside for the plugin to check against its
-// back-end's own registry.
+// back-end's own registry. Opaque (every plugin is made with one): one shared pointer to values
+// only libcfw sees, every member out of line; copies share them. A default Options has none.
 class Options {
  public:
   Options() = default;
@@ -62,15 +64,14 @@ class Options {
   const std::string& text(const std::string& name) const;
   std::vector<double> real_list(const std::string& name) const;
   bool is_given(const std::string& name) const;  // set by the user, not defaulted
-  const OptionAssignments& native() const { return native_; }  // keys without the prefix
-  const std::string& owner() const { return owner_; }
+  const OptionAssignments& native() const;      // keys without the prefix
+  const std::string& owner() const;
 
  private:
+  struct State;
+  const State& state() const;
   const std::string& raw(const std::string& name) const;
-  std::string owner_;
-  std::map<std::string, std::string> values_;
-  std::map<std::string, bool> given_;
-  OptionAssignments native_;
+  std::shared_ptr<const State> state_;
 };
 
 }  // namespace cfw

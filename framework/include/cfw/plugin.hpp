@@ -20,10 +20,11 @@ namespace cfw {
 //  - the descriptor: a field added, removed, reordered or retyped, or the handshake changed;
 //  - an interface (Model, Objective, ObjectiveFactory, Solver): a virtual function added,
 //    removed, reordered or with another signature (the vtable layout is the ABI);
-//  - a type passed across the boundary changes layout: PluginInfo, OptionSpec, Options, Robot,
-//    Link, Trajectory, Parametrisation, LinearConstraints, PointMass, ReactionModel,
-//    NonlinearConstraintBounds, Problem, SolverCapabilities, SolverResult, the exceptions, or
-//    the Eigen types of types.hpp;
+//  - a value type passed across the boundary changes layout: PluginInfo, OptionSpec, Robot,
+//    Link, Trajectory, Parametrisation, LinearConstraints, PointMass, NonlinearConstraintBounds,
+//    SolverCapabilities, SolverResult, the exceptions, or the Eigen types of types.hpp;
+//  - a member function of an opaque type (Options, ReactionModel, Problem: one pointer to state
+//    only libcfw sees) is removed or changes signature; what their state holds is no bump;
 //  - a contract changes meaning (the order of the ten inertial parameters, frames, what x holds).
 // Not a bump: new free functions or headers in libcfw (e.g. conformance.hpp), new plugins, kernel
 // internals. Host and plugins share one C++ runtime and libcfw: build plugins with the compiler,
@@ -37,7 +38,8 @@ namespace cfw {
 // gained the file's joints (FileJoint, limits, mimic) and locked joints; Model::density_field
 // (DensityField) for density models; Objective::moment_mode, Model::realizable_variant,
 // SolverCapabilities::log_option (the kernel reads no plugin option by name); Solver::solve returns
-// a SolverResult (the kernel's SolverSummary adds what it measures).
+// a SolverResult (the kernel's SolverSummary adds what it measures); Options, ReactionModel and
+// Problem opaque (docs/sdk.md, "ABI"), the regressor and the reduction private to libcfw.
 inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { model = 1, objective = 2, solver = 3 };

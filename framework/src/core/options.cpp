@@ -110,20 +110,36 @@ std::string invalid_reason(const OptionSpec& spec, const std::string& value) {
 
 }  // namespace
 
+struct Options::State {
+  std::string owner;
+  std::map<std::string, std::string> values;
+  std::map<std::string, bool> given;
+  OptionAssignments native;
+};
+
+// A default Options (no state yet) reads as one with no options.
+const Options::State& Options::state() const {
+  static const State none;
+  return state_ ? *state_ : none;
+}
+const OptionAssignments& Options::native() const { return state().native; }
+const std::string& Options::owner() const { return state().owner; }
+
 Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& specs,
                        const OptionAssignments& given, const std::string& native_prefix) {
-  Options options;
-  options.owner_ = owner;
+  const auto state = std::make_shared<State>();
+  State& options = *state;
+  options.owner = owner;
   for (const auto& spec : specs) {
-    options.values_[spec.name] = spec.default_value;
-    options.given_[spec.name] = false;
+    options.values[spec.name] = spec.default_value;
+    options.given[spec.name] = false;
   }
   std::vector<std::string> names;
   for (const auto& spec : specs) names.push_back(spec.name);
 
   for (const auto& [key, value] : given) {
     if (!native_prefix.empty() && key.rfind(native_prefix + ".", 0) == 0) {
-      options.native_.emplace_back(key.substr(native_prefix.size() + 1), value);
+      options.native.emplace_back(key.substr(native_prefix.size() + 1), value);
       continue;
     }
     const OptionSpec* spec = nullptr;
@@ -137,14 +153,16 @@ Options Options::parse(const std::string& owner, const std::vector<OptionSpec>& 
           names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
           native_prefix.empty() ? "" : fmt::format(", and {}.<name> for the back-end's own", native_prefix)));
     }
-    if (options.given_[key])
+    if (options.given[key])
       throw OptionError(fmt::format("{}: option {} is given more than once", owner, key));
     if (const std::string reason = invalid_reason(*spec, value); !reason.empty())
       throw OptionError(fmt::format("{}: option {}={} is invalid: {}", owner, key, printable(value), reason));
-    options.values_[key] = value;
-    options.given_[key] = true;
+    options.values[key] = value;
+    options.given[key] = true;
   }
-  return options;
+  Options parsed;
+  parsed.state_ = state;
+  return parsed;
 }
 
 namespace {
@@ -162,27 +180,27 @@ namespace {
 }  // namespace
 
 const std::string& Options::raw(const std::string& name) const {
-  const auto found = values_.find(name);
-  if (found == values_.end())
-    throw OptionError(fmt::format("{}: option '{}' is not declared", owner_, name));
+  const auto found = state().values.find(name);
+  if (found == state().values.end())
+    throw OptionError(fmt::format("{}: option '{}' is not declared", owner(), name));
   return found->second;
 }
 
 bool Options::boolean(const std::string& name) const {
   bool value = false;
-  if (!parse_bool(raw(name), value)) invalid_default(owner_, name, raw(name), "a bool");
+  if (!parse_bool(raw(name), value)) invalid_default(owner(), name, raw(name), "a bool");
   return value;
 }
 
 long Options::integer(const std::string& name) const {
   long value = 0;
-  if (!parse_integer(raw(name), value)) invalid_default(owner_, name, raw(name), "an integer");
+  if (!parse_integer(raw(name), value)) invalid_default(owner(), name, raw(name), "an integer");
   return value;
 }
 
 double Options::real(const std::string& name) const {
   double value = 0;
-  if (!parse_real(raw(name), value)) invalid_default(owner_, name, raw(name), "a finite number");
+  if (!parse_real(raw(name), value)) invalid_default(owner(), name, raw(name), "a finite number");
   return value;
 }
 
@@ -190,13 +208,13 @@ const std::string& Options::text(const std::string& name) const { return raw(nam
 
 std::vector<double> Options::real_list(const std::string& name) const {
   std::vector<double> values;
-  if (!parse_real_list(raw(name), values)) invalid_default(owner_, name, raw(name), "a list of finite numbers");
+  if (!parse_real_list(raw(name), values)) invalid_default(owner(), name, raw(name), "a list of finite numbers");
   return values;
 }
 
 bool Options::is_given(const std::string& name) const {
   raw(name);
-  return given_.at(name);
+  return state().given.at(name);
 }
 
 }  // namespace cfw
