@@ -104,7 +104,7 @@ struct OptimizationResult {
   ReactionHistory original_history, optimized_history;
   std::vector<LinkDesign> links;
   Index variable_count = 0;     // the model's variables plus the objective's auxiliary ones
-  Index pinned_directions = 0;  // flat directions held at the start point (see Reduction)
+  Index pinned_directions = 0;  // flat directions held at the start point (pinned: no objective sees them)
   SolverSummary summary;
   Certificate certificate;  // of the solver's point, computed by the kernel (certificate.hpp)
   double setup_seconds = 0;  // regressor, model and objective preparation
@@ -132,43 +132,28 @@ LoadedPlugins load_plugins(const PluginRegistry& registry, const OptimizationReq
 // The model's parametrisation of `robot`, validated (PluginError naming `model_plugin`).
 Parametrisation parametrise(Model& model, const std::string& model_plugin, const Robot& robot);
 
-// Where the solver works: the model's parametrisation with the directions that change no
-// reaction pinned at the start (pin_insensitive_directions), and the start point.
-struct DesignSpace {
-  Parametrisation model;               // as the model gives it
-  std::optional<Reduction> reduction;  // none: the solved variables are the model's
-  Parametrisation solved;              // what the solver sees
-  StartPoint start;                    // in the model's variables (nearest_design)
-  Vector solver_start;                 // the start in the solved variables
-  Index pinned_directions() const;
-  // A point of the solved variables (then auxiliary ones) in the model's variables (then the same auxiliaries).
-  Vector model_point(const Vector& x) const;
-};
-DesignSpace design_space(const Parametrisation& model_parametrisation, const ReactionModel& reactions,
-                         const Vector& original_parameters);
-
 // Refuses (OptionError) a problem the solver cannot take, naming `solver` and what the problem has.
 void check_capabilities(const Problem& problem, const SolverCapabilities& can, const std::string& solver);
 
 // The time limit of a solve (OptimizationRequest::time_limit): solvers are told `limit`, and
-// Problem's evaluations throw past `stop`. `observe(true/false)` brackets the solver's call.
+// Problem's evaluations throw past `stop`. `on_evaluation` observes the objective values of the
+// solver's call (Problem::set_observer), numbered from 1, and none after it.
 struct SolveLimits {
   double seconds = 0;  // 0: none
   std::chrono::steady_clock::time_point limit = std::chrono::steady_clock::time_point::max();
   std::chrono::steady_clock::time_point stop = std::chrono::steady_clock::time_point::max();
-  std::function<void(bool)> observe;
+  Problem::Observer on_evaluation;
 };
 // One solve from problem.start(): the solver's result (or, stopped by cfw at the time limit, the
 // best point evaluated), its point checked (PluginError naming `solver_plugin` when it is not
 // finite or of the problem's size), with the evaluations and seconds the kernel measured.
-SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, const Problem& problem,
-                         const SolveLimits& limits);
+SolverSummary solve_once(Solver& solver, const std::string& solver_plugin, Problem& problem, const SolveLimits& limits);
 // Constraint screening (Objective::update_working_set): after a successful solve, the rows the
 // point violates are added and the problem re-solved from it by `solve`, until the working set
 // settles (else iteration_limit after kMaxScreeningRounds); `summary` becomes the rounds' total.
 void solve_screened(SolverSummary& summary, std::optional<Problem>& problem, Objective& objective,
                     const std::string& objective_plugin, const Parametrisation& parametrisation,
-                    const std::function<SolverSummary(const Problem&)>& solve);
+                    const std::function<SolverSummary(Problem&)>& solve);
 // The kernel's verdict on the solver's point: x at its tight auxiliaries (Objective::
 // auxiliary_start), its violation and objective, the certificate (its contract checked) and the
 // status judged_status gives against summary.initial_objective (the start's). Returns the
