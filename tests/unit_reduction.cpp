@@ -1,7 +1,9 @@
-// The reduction (cfw/reactions.hpp): pin_insensitive_directions and reduce, checked against
+// The reduction (reduction.hpp, private to the kernel): pin_insensitive_directions and reduce, checked against
 // direct Newton-Euler (reaction_wrenches) rather than the regressor they are built on, on a link
 // whose insensitive parameters are known in closed form and on random arms.
 #include "support.hpp"
+
+#include "reduction.hpp"  // the kernel's private reduction (cfw::internal)
 
 #include <cfw/reactions.hpp>
 
