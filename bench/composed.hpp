@@ -3,6 +3,7 @@
 // with the bench so that the bench program needs nothing from tests/.
 #pragma once
 
+#include "composed_objective.hpp"  // the kernel's private ComposedObjective (cfw::internal)
 #include "regressor.hpp"  // the kernel's private Regressor (cfw::internal)
 
 #include <cfw/model.hpp>

@@ -116,6 +116,8 @@ target_link_libraries(cfw_internal INTERFACE cfw)
 add_library(cfw_conformance SHARED src/conformance/conformance.cpp)
 add_library(cfw::conformance ALIAS cfw_conformance)
 target_link_libraries(cfw_conformance PUBLIC cfw PRIVATE fmt::fmt)
+# It composes objectives as the kernel does (the private composed_objective.hpp).
+target_include_directories(cfw_conformance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/problem)
 set_target_properties(cfw_conformance PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # Install rules and the CMake package (find_package(cfw)): cmake/CfwPackage.cmake.
 include(${PROJECT_SOURCE_DIR}/cmake/CfwPackage.cmake)

@@ -438,7 +438,7 @@ TEST_CASE("optimization: ipopt's working set solves over all the variables when 
   start.head(7).setZero();
   REQUIRE(p.linear.matrix.row(0).head(7).sum() == 7);  // the row is link 1's total mass ...
   REQUIRE(p.linear.lower[0] > 0);                      // ... and 0 is below its limit
-  const Problem problem(p, *objective, "objective rms", start);
+  Problem problem(p, *objective, "objective rms", start);  // solve_once sets its time limit
   const auto solve = [&](const std::string& working_set) {
     const auto solver = registry.create_solver("ipopt", {{"formulation", "lifted"}, {"working_set", working_set}});
     SolverSummary summary = solve_once(*solver, "solver ipopt", problem, SolveLimits{});

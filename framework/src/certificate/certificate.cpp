@@ -20,6 +20,7 @@
 // least squares; then a least-norm correction of u that makes the dual equality hold (solved
 // with CHOLMOD; tangential to the active directions, so that it costs only second order), then
 // the scaling into the norm budgets.
+#include "composed_objective.hpp"
 #include "memory.hpp"
 
 #include <cfw/certificate.hpp>

@@ -1,4 +1,5 @@
 // Conformance checks for plugins (cfw/conformance.hpp).
+#include "composed_objective.hpp"
 #include <cfw/certificate.hpp>
 #include <cfw/conformance.hpp>
 #include <cfw/dynamics.hpp>

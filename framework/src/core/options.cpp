@@ -216,7 +216,7 @@ std::vector<double> Options::real_list(const std::string& name, std::size_t coun
   std::vector<double> values = real_list(name);
   if (values.size() == 1) return std::vector<double>(count, values.front());
   if (values.size() != count)
-    throw OptionError(fmt::format("{}: option {}={} is invalid: expected one value or one per {} ({}), got {}", owner_,
+    throw OptionError(fmt::format("{}: option {}={} is invalid: expected one value or one per {} ({}), got {}", owner(),
                                   name, printable(raw(name)), item, count, values.size()));
   return values;
 }

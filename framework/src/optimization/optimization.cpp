@@ -1,3 +1,4 @@
+#include "composed_objective.hpp"
 #include "design_space.hpp"
 
 #include <cfw/boundary.hpp>

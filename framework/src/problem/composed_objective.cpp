@@ -1,4 +1,5 @@
-// The composition of an objective over the inertial parameters with a model's map (objective.hpp).
+// The composition of an objective over the inertial parameters with a model's map (composed_objective.hpp).
+#include "composed_objective.hpp"
 #include "memory.hpp"
 
 #include <cfw/error.hpp>

@@ -1,3 +1,4 @@
+#include "composed_objective.hpp"
 #include <cfw/boundary.hpp>
 #include <cfw/error.hpp>
 #include <cfw/problem.hpp>
