@@ -14,7 +14,7 @@ class Regressor;  // private to libcfw (framework/src/dynamics/regressor.hpp)
 
 // The reactions as linear functions of the stacked inertial parameters phi (10 per link, the
 // order of types.hpp): every objective works in phi, whatever the model; the kernel composes the
-// model's map phi = map x + offset (ComposedObjective, cfw/objective.hpp), so that an objective's
+// model's map phi = map x + offset (ComposedObjective, private to libcfw), so that an objective's
 // matrices have the size of phi (10n + 1), not of the model's variables.
 // Opaque: one shared pointer to state that only libcfw sees, and every member out of line, so that
 // what it holds can change without changing what a plugin compiled against it relies on. Copies

@@ -24,6 +24,9 @@ ComposedObjective::ComposedObjective(Objective& inner, const Parametrisation& p,
 }
 
 std::vector<ComposedObjective::LinkColumns> ComposedObjective::link_columns(const SparseMatrix& map) {
+  // Dense storage pays when most of its entries are non-zeros (every point and voxel column has
+  // all 10); a map of sparse columns keeps the sparse products.
+  if (2 * map.nonZeros() < kLinkParameters * map.cols()) return {};
   // The link of each column (-1: an empty column, which joins the run it falls in).
   std::vector<Index> link(static_cast<std::size_t>(map.cols()), -1);
   for (Index c = 0; c < map.outerSize(); ++c)
@@ -50,14 +53,11 @@ std::vector<ComposedObjective::LinkColumns> ComposedObjective::link_columns(cons
     runs.push_back(std::move(run));
     first = end;
   }
-  // Dense storage pays when most of its entries are non-zeros (every point and voxel column has
-  // all 10); a map of sparse columns keeps the sparse products.
-  if (2 * map.nonZeros() < kLinkParameters * map.cols()) return {};
   return runs;
 }
 
 Vector ComposedObjective::map_times(const VectorRef& x) const {
-  if (runs_.empty() && map_.cols() > 0) return map_ * x;
+  if (runs_.empty()) return map_ * x;
   Vector phi = Vector::Zero(map_.rows());
   for (const LinkColumns& run : runs_)
     phi.segment<kLinkParameters>(kLinkParameters * run.link).noalias() +=
@@ -77,7 +77,7 @@ const Vector& ComposedObjective::parameters(const VectorRef& x) const {
 }
 
 void ComposedObjective::map_transpose_times(const VectorRef& g, Eigen::Ref<Vector> result) const {
-  if (runs_.empty() && map_.cols() > 0) {
+  if (runs_.empty()) {
     result.noalias() = map_.transpose() * g;
     return;
   }
